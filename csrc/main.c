@@ -8,6 +8,7 @@
 #include "sph.h"
 #include "sph_input.h"
 #include "sph_registry.h"
+#include "sph_scenes.h"
 
 #include <errno.h>
 #include <getopt.h>
@@ -32,21 +33,23 @@ static const char *names(sph_registry r, const char *sep, char *buf,
 }
 
 static void print_usage(void) {
-  char k[256], m[128], i[256], e[128], r[64];
+  char k[256], m[128], i[512], e[128], r[64];
   printf(
       "usage: SPH -f FILE [options]\n"
       "  -f FILE   output file (required); energy log beside it as FILE.ev\n"
       "  -N N      number of particles (200)\n"
       "  -s H      fixed smoothing length (default: variable, h = eta m/rho)\n"
       "  -h DT     fixed timestep (default: adaptive)\n"
-      "  -t T      duration (1.0; 0 writes the t = 0 state only); with "
-      "--restart\n            the end time (default: the file's own, "
-      "start_time + duration)\n"
-      "  -d D      dump interval (0.01; with --restart the file's)\n"
-      "  -w W      box width (1.0)\n"
+      "  -t T      duration (the scene's end time: 1 for the report's scenes; "
+      "0 writes\n            the t = 0 state only); with --restart the end "
+      "time (default:\n            the file's own, start_time + duration)\n"
+      "  -d D      dump interval (0.01; without -t the end time / 100; with "
+      "--restart\n            the file's)\n"
+      "  -w W      box width (the scene's: 1 for the report's scenes)\n"
       "  -m M      integrator: %s (rk2)\n"
-      "  -i I      initial conditions: %s (shock_tube)\n"
-      "  -e E      equation of state: %s (isothermal)\n"
+      "  -i I      initial conditions: %s\n"
+      "            (shock_tube)\n"
+      "  -e E      equation of state: %s (the scene's)\n"
       "  -k K      kernel: %s (cubic_spline)\n"
       "  -T        performance tests instead of a run: density-estimation "
       "time\n            against N = 100 ... 2000 (fixed h = 1.3 L/N; "
@@ -60,17 +63,21 @@ static void print_usage(void) {
       "  --restart FILE  continue the run of FILE (a TSV output) from its last "
       "complete\n               dump, with its header's parameters unless "
       "options are given\n               (not -N, -i, --mass, --amplitude, "
-      "-T); -f names the new output\n"
+      "-T,\n               --left, --right, --x0); -f names the new output\n"
       "  --mass M     particle masses: %s (lattice: each uniform state\n"
       "               starts at its density; spacing: m = rho dx)\n"
-      "  --gamma G    adiabatic index (5/3)     --cs C       isothermal sound "
-      "speed (1)\n"
+      "  --gamma G    adiabatic index (the scene's: 5/3 for the report's "
+      "scenes)\n"
+      "  --cs C       isothermal sound speed (1)\n"
       "  --alpha A    viscosity alpha (1)       --beta B     viscosity beta "
       "(2)\n"
       "  --alpha-u A  conductivity (1)          --eta E      h = eta m/rho "
       "(1.3)\n"
       "  --cfl C      timestep factor (0.25)     --amplitude A  of the sound "
       "wave (1e-4)\n"
+      "  --left RHO,V,P  --right RHO,V,P  --x0 X   the riemann scene's states "
+      "and\n               diaphragm (Sod's: 1,0,1 and 0.125,0,0.1 at x0 = "
+      "0)\n"
       "exit status: 0 done, 1 not enough memory, 2 bad input, 3 numerical "
       "failure, 130 interrupted\n",
       names(SPH_REGISTRY_INTEGRATORS, " | ", r, sizeof r),
@@ -134,6 +141,14 @@ static int parse_count(const char *opt, const char *arg, size_t *value) {
   return 0;
 }
 
+/* RHO,V,P: three finite numbers separated by commas (the checks of the
+ * riemann scene follow). */
+static int parse_state(const char *opt, const char *arg, double *state) {
+  if (sph_input_state(arg, state) == 0) return 0;
+  return fail_input("invalid value '%s' for %s: expected RHO,V,P (three "
+                    "finite numbers separated by commas)", arg, opt);
+}
+
 /* A name of registry r. */
 static int parse_name(const char *opt, const char *arg, char *dest,
                       sph_registry r) {
@@ -149,7 +164,8 @@ static int parse_name(const char *opt, const char *arg, char *dest,
 }
 
 enum { OPT_GAMMA = 256, OPT_ALPHA, OPT_BETA, OPT_ALPHA_U, OPT_ETA, OPT_CFL,
-       OPT_CS, OPT_MASS, OPT_AMPLITUDE, OPT_RESTART, OPT_HELP };
+       OPT_CS, OPT_MASS, OPT_AMPLITUDE, OPT_RESTART, OPT_LEFT, OPT_RIGHT,
+       OPT_X0, OPT_HELP };
 
 typedef struct {
   sph_params par;
@@ -170,6 +186,9 @@ static const struct option long_options[] = {
     {"mass", required_argument, NULL, OPT_MASS},
     {"amplitude", required_argument, NULL, OPT_AMPLITUDE},
     {"restart", required_argument, NULL, OPT_RESTART},
+    {"left", required_argument, NULL, OPT_LEFT},
+    {"right", required_argument, NULL, OPT_RIGHT},
+    {"x0", required_argument, NULL, OPT_X0},
     {"help", no_argument, NULL, OPT_HELP},
     {NULL, 0, NULL, 0}};
 
@@ -242,6 +261,9 @@ static int parse(int argc, char **argv, options *o) {
       case OPT_CFL: err = parse_double(name, optarg, &p->cfl); break;
       case OPT_CS: err = parse_double(name, optarg, &p->cs); break;
       case OPT_AMPLITUDE: err = parse_double(name, optarg, &p->amplitude); break;
+      case OPT_LEFT: err = parse_state(name, optarg, p->left); break;
+      case OPT_RIGHT: err = parse_state(name, optarg, p->right); break;
+      case OPT_X0: err = parse_double(name, optarg, &p->x0); break;
     }
     if (err) return err;
   }
@@ -250,7 +272,8 @@ static int parse(int argc, char **argv, options *o) {
   if (o->file == NULL) return fail_input("option -f FILE is required%s%s", "", "");
   if (o->restart != NULL) {
     /* These make initial conditions, which a restart has already. */
-    static const int initial[] = {'N', 'i', OPT_MASS, OPT_AMPLITUDE, 'T'};
+    static const int initial[] = {'N',       'i',      OPT_MASS, OPT_AMPLITUDE,
+                                  'T',       OPT_LEFT, OPT_RIGHT, OPT_X0};
     for (size_t i = 0; i < sizeof initial / sizeof *initial; i++)
       if (seen[initial[i]]) {
         option_name(initial[i], name, sizeof name);
@@ -259,6 +282,13 @@ static int parse(int argc, char **argv, options *o) {
       }
     return 0; /* the rest is checked against the file's parameters */
   }
+  /* The scene's declared defaults for what is not given (14.6); the dump
+   * interval: the end time / 100 when neither -t nor -d is given, the
+   * historical 0.01 with -t alone. */
+  sph_params_resolve(&o->par);
+  const sph_scene_type *scene = sph_scene_lookup(o->par.scene);
+  if (!seen['t']) o->duration = scene->defaults.end_time;
+  if (!seen['d'] && !seen['t']) o->dump_interval = o->duration / 100.0;
   if (sph_dump_count(o->duration, o->dump_interval) < 0) {
     fprintf(stderr, "SPH: invalid -t %g with -d %g: more than %ld dumps (SPH "
             "-? for help)\n", o->duration, o->dump_interval, SPH_DUMPS_MAX);

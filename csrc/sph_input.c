@@ -72,6 +72,26 @@ static int number(reader *r, const char *key, const char *value,
   return GSL_SUCCESS;
 }
 
+int sph_input_state(const char *text, double *state) {
+  const char *at = text;
+  for (int k = 0; k < 3; k++) {
+    char *end;
+    errno = 0;
+    state[k] = strtod(at, &end);
+    if (end == at || errno == ERANGE || !isfinite(state[k]) ||
+        *end != (k < 2 ? ',' : '\0'))
+      return -1;
+    at = end + 1;
+  }
+  return 0;
+}
+
+static int state(reader *r, const char *key, const char *value, double *out) {
+  if (sph_input_state(value, out) == 0) return GSL_SUCCESS;
+  return fail(r, 1, "expected RHO,V,P (three finite numbers separated by "
+              "commas) for '%s', found '%.60s'", key, value);
+}
+
 static int flag(reader *r, const char *key, const char *value, int *out) {
   if (strcmp(value, "0") != 0 && strcmp(value, "1") != 0)
     return fail(r, 1, "expected 0 or 1 for '%s', found '%.40s'", key, value);
@@ -110,6 +130,9 @@ static int header_key(reader *r, sph_dump *d, header_extra *x,
     return number(r, key, value, &d->dump_interval);
   if (strcmp(key, "start_time") == 0)
     return number(r, key, value, &d->start_time);
+  if (strcmp(key, "left") == 0) return state(r, key, value, p->left);
+  if (strcmp(key, "right") == 0) return state(r, key, value, p->right);
+  if (strcmp(key, "x0") == 0) return number(r, key, value, &p->x0);
   if (strcmp(key, "box_width") == 0) return number(r, key, value, &p->width);
   if (strcmp(key, "gamma") == 0) return number(r, key, value, &p->gamma);
   if (strcmp(key, "cs") == 0) return number(r, key, value, &p->cs);

@@ -46,4 +46,9 @@ int sph_input_read(const char *path, sph_dump *dump, sph_error_record *err);
 
 void sph_input_free(sph_dump *dump);
 
+/* A state RHO,V,P (the riemann scene's --left, --right and header keys):
+ * three finite numbers separated by commas, the whole of `text`, into
+ * state[3]; 0, or -1 if `text` is not one. */
+int sph_input_state(const char *text, double *state);
+
 #endif

@@ -183,7 +183,9 @@ double sph_timestep(const sph_particles *p, double cfl, size_t *limiting) {
   double courant = INFINITY, force2 = INFINITY;
   size_t by_courant = 0, by_force = 0;
   for (size_t a = 0; a < p->n; a++) {
-    const double dt_c = h[a] / c[a], acc = fabs(dvdt[a]);
+    /* c = 0 (cold gas) and dv/dt = 0 set no limit (docs/physics.md 10). */
+    const double dt_c = c[a] > 0.0 ? h[a] / c[a] : INFINITY,
+                 acc = fabs(dvdt[a]);
     if (dt_c < courant) {
       courant = dt_c;
       by_courant = a;

@@ -30,7 +30,8 @@ const sph_integrator_type *sph_integrator_lookup(const char *name);
 
 /* The adaptive step: cfl min_a min(sqrt(h_a / |dv_a/dt|), h_a / c_a)
  * (Monaghan 1992, ARA&A 30, 543, section 10; report eqs. 1-2); a particle
- * with zero acceleration sets no force limit.  Also gives the particle that
+ * with zero acceleration sets no force limit, one with c = 0 no Courant
+ * limit (INFINITY if no particle sets one).  Also gives the particle that
  * sets it. */
 double sph_timestep(const sph_particles *p, double cfl, size_t *limiting);
 

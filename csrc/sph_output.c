@@ -74,6 +74,11 @@ static void write_header(FILE *f, const sph_sim *sim, double t_end,
   fprintf(f, "\talpha_u=%.17g\teta=%.17g\tcfl=%.17g\tmass_rule=%s",
           par->alpha_u, par->eta, par->cfl, par->mass);
   fprintf(f, "\tboundary=%s", sph_sim_boundary(sim));
+  /* The riemann scene's states, as --left and --right take them. */
+  if (strcmp(par->scene, "riemann") == 0)
+    fprintf(f, "\tleft=%.17g,%.17g,%.17g\tright=%.17g,%.17g,%.17g\tx0=%.17g",
+            par->left[0], par->left[1], par->left[2], par->right[0],
+            par->right[1], par->right[2], par->x0);
   if (start != 0.0) fprintf(f, "\tstart_time=%.17g", start);
   if (masses) fputs("\tmasses=per_dump", f);
   fputc('\n', f);

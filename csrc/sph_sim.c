@@ -48,14 +48,13 @@ struct sph_sim {
 void sph_params_init(sph_params *par) {
   memset(par, 0, sizeof *par);
   par->n = 200;
-  par->width = 1.0;
+  par->width = NAN;
   strcpy(par->scene, "shock_tube");
-  strcpy(par->eos, "isothermal");
   strcpy(par->integrator, "rk2");
   strcpy(par->kernel, "cubic_spline");
   strcpy(par->mass, "lattice");
   par->amplitude = 1e-4;
-  par->gamma = 5.0 / 3.0;
+  par->gamma = NAN;
   par->cs = 1.0;
   par->alpha = 1.0;
   par->beta = 2.0;
@@ -65,6 +64,30 @@ void sph_params_init(sph_params *par) {
   par->h_tol = 1e-12;
   par->h_maxiter = 100;
   par->dt_min = 1e-12;
+  for (int k = 0; k < 3; k++) par->left[k] = par->right[k] = NAN;
+  par->x0 = NAN;
+}
+
+/* Whether a state (rho, v, P) is unset: every entry NaN. */
+static int unset_state(const double *s) {
+  return isnan(s[0]) && isnan(s[1]) && isnan(s[2]);
+}
+
+void sph_params_resolve(sph_params *par) {
+  if (memchr(par->scene, 0, SPH_NAME_LEN) == NULL) return;
+  const sph_scene_type *scene = sph_scene_lookup(par->scene);
+  if (scene == NULL) return;
+  const sph_scene_defaults *d = &scene->defaults;
+  if (isnan(par->width)) par->width = d->width;
+  if (par->eos[0] == '\0') strcpy(par->eos, d->eos);
+  if (isnan(par->gamma)) par->gamma = d->gamma;
+  if (!scene->user_states) return;
+  const sph_riemann_problem *rp = scene->states;
+  const double left[3] = {rp->left.rho, rp->left.v, rp->left.P},
+               right[3] = {rp->right.rho, rp->right.v, rp->right.P};
+  if (unset_state(par->left)) memcpy(par->left, left, sizeof left);
+  if (unset_state(par->right)) memcpy(par->right, right, sizeof right);
+  if (isnan(par->x0)) par->x0 = rp->x0;
 }
 
 static int bad(sph_error_record *err, const char *name, double value,
@@ -95,15 +118,59 @@ static double eta_min(const sph_kernel_type *K) {
   return K->sigma * w;
 }
 
-int sph_params_check(const sph_params *par, sph_error_record *err) {
+/* The Riemann states: refused by a scene with states of its own or none;
+ * rho > 0, P >= 0, all finite, x0 strictly inside the box (14.7). */
+static int check_states(const sph_params *par, const sph_scene_type *scene,
+                        sph_error_record *err) {
+  const double *states[2] = {par->left, par->right};
+  const char *names[2] = {"left", "right"};
+  if (!scene->user_states) {
+    for (int k = 0; k < 2; k++)
+      if (!unset_state(states[k]))
+        return sph_error(err, GSL_EINVAL,
+                         "invalid %s: the states are for the riemann scene "
+                         "only, not for scene '%s'", names[k], scene->name);
+    if (!isnan(par->x0))
+      return sph_error(err, GSL_EINVAL,
+                       "invalid x0 = %.17g: the diaphragm is for the riemann "
+                       "scene only, not for scene '%s'", par->x0,
+                       scene->name);
+  }
+  if (par->n < scene->min_n)
+    return sph_error(err, GSL_EINVAL, "invalid N = %zu: scene '%s' needs N "
+                     ">= %zu", par->n, scene->name, scene->min_n);
+  if (!scene->user_states) return GSL_SUCCESS;
+  for (int k = 0; k < 2; k++) {
+    const double *s = states[k];
+    const char *rule = NULL;
+    if (!(isfinite(s[0]) && s[0] > 0.0)) rule = "rho finite and > 0";
+    else if (!isfinite(s[1])) rule = "v finite";
+    else if (!(isfinite(s[2]) && s[2] >= 0.0)) rule = "P finite and >= 0";
+    if (rule != NULL)
+      return sph_error(err, GSL_EINVAL,
+                       "invalid %s = (%.17g, %.17g, %.17g): must have %s",
+                       names[k], s[0], s[1], s[2], rule);
+  }
+  const double half = 0.5 * par->width;
+  if (!(isfinite(par->x0) && par->x0 > -half && par->x0 < half))
+    return sph_error(err, GSL_EINVAL,
+                     "invalid x0 = %.17g: must be finite and strictly inside "
+                     "the box (%.17g, %.17g)", par->x0, -half, half);
+  return GSL_SUCCESS;
+}
+
+int sph_params_check(const sph_params *given, sph_error_record *err) {
+  if (memchr(given->scene, 0, SPH_NAME_LEN) == NULL ||
+      sph_scene_lookup(given->scene) == NULL)
+    return bad_name(err, "scene", given->scene);
+  sph_params resolved = *given;
+  sph_params_resolve(&resolved);
+  const sph_params *par = &resolved;
   if (par->n < 1 || par->n > SPH_N_MAX)
     return sph_error(err, GSL_EINVAL, "invalid N = %zu: must be 1 ... %llu",
                      par->n, SPH_N_MAX);
   if (!(isfinite(par->width) && par->width > 0.0))
     return bad(err, "box width", par->width, "finite and > 0");
-  if (memchr(par->scene, 0, SPH_NAME_LEN) == NULL ||
-      sph_scene_lookup(par->scene) == NULL)
-    return bad_name(err, "scene", par->scene);
   if (memchr(par->eos, 0, SPH_NAME_LEN) == NULL ||
       sph_eos_lookup(par->eos) == NULL)
     return bad_name(err, "EOS", par->eos);
@@ -161,7 +228,7 @@ int sph_params_check(const sph_params *par, sph_error_record *err) {
     return bad(err, "dt_min", par->dt_min, "finite and >= 0");
   if (par->max_steps < 0)
     return bad(err, "max_steps", (double)par->max_steps, ">= 0");
-  return GSL_SUCCESS;
+  return check_states(par, sph_scene_lookup(par->scene), err);
 }
 
 double sph_sim_memory(const sph_params *par) {
@@ -184,11 +251,25 @@ static double physical_memory(void) {
  * for a variable h, h / dx of the uniform lattice after the h solve. */
 static int scene_params(const sph_params *par, sph_scene_params *s,
                         sph_error_record *err) {
-  *s = (sph_scene_params){par->n,      par->width,
-                          strcmp(par->eos, "ideal") == 0,
-                          par->gamma,  par->cs,
-                          par->amplitude, NULL,
-                          0.0,         par->smoothing_length};
+  const sph_scene_type *scene = sph_scene_lookup(par->scene);
+  *s = (sph_scene_params){.n = par->n,
+                          .width = par->width,
+                          .ideal = strcmp(par->eos, "ideal") == 0,
+                          .gamma = par->gamma,
+                          .cs = par->cs,
+                          .amplitude = par->amplitude,
+                          .fixed_h = par->smoothing_length};
+  if (scene->user_states) {
+    s->riemann = (sph_riemann_problem){{par->left[0], par->left[1], par->left[2]},
+                                       {par->right[0], par->right[1], par->right[2]},
+                                       par->x0};
+  } else if (scene->states != NULL) {
+    s->riemann = *scene->states;
+    if (scene->pressure_per_gamma_minus_1) {
+      s->riemann.left.P *= par->gamma - 1.0;
+      s->riemann.right.P *= par->gamma - 1.0;
+    }
+  }
   if (strcmp(par->mass, "lattice") != 0) return GSL_SUCCESS;
   s->kernel = sph_kernel_lookup(par->kernel);
   if (par->smoothing_length > 0.0) return GSL_SUCCESS;
@@ -369,8 +450,8 @@ static void find_warnings(sph_sim *sim, int scene_warnings) {
   sph_scene_params s;
   if (scene_warnings && scene != NULL &&
       scene_params(par, &s, &sim->err) == GSL_SUCCESS) {
-    const char *w = scene->warning(&s);
-    if (w != NULL) add_warning(sim, "%s", w);
+    char w[256];
+    if (scene->warning(&s, w, sizeof w)) add_warning(sim, "%s", w);
   }
   size_t first = 0, alone;
   if (par->smoothing_length > 0.0 && (alone = isolated(sim, &first)) > 0)
@@ -415,8 +496,12 @@ static int start(sph_sim **out, const double *h_guess, int scene_warnings,
   return GSL_SUCCESS;
 }
 
-int sph_sim_alloc(sph_sim **out, const sph_params *par, sph_error_record *err) {
+int sph_sim_alloc(sph_sim **out, const sph_params *given,
+                  sph_error_record *err) {
   *out = NULL;
+  sph_params resolved = *given;
+  sph_params_resolve(&resolved);
+  const sph_params *par = &resolved;
   sph_scene_params s;
   int status = sph_params_check(par, err);
   if (!status) status = scene_params(par, &s, err);
@@ -461,10 +546,13 @@ static int check_arrays(const sph_params *par, const double *x,
   return GSL_SUCCESS;
 }
 
-int sph_sim_alloc_arrays(sph_sim **out, const sph_params *par, const double *x,
-                         const double *v, const double *u, const double *m,
-                         sph_error_record *err) {
+int sph_sim_alloc_arrays(sph_sim **out, const sph_params *given,
+                         const double *x, const double *v, const double *u,
+                         const double *m, sph_error_record *err) {
   *out = NULL;
+  sph_params resolved = *given;
+  sph_params_resolve(&resolved);
+  const sph_params *par = &resolved;
   int status = sph_params_check(par, err);
   if (!status) status = check_arrays(par, x, v, u, m, err);
   if (!status) status = setup(out, par, err);
@@ -498,6 +586,7 @@ int sph_sim_alloc_restart(sph_sim **out, const sph_params *par,
                        "a restart of scene 'custom' needs its boundary");
     strcpy(q.scene, "uniform");
   }
+  sph_params_resolve(&q);
   int status = sph_params_check(&q, err);
   if (!status) status = check_arrays(&q, x, v, u, m, err);
   if (!status) status = setup(out, &q, err);
@@ -551,6 +640,13 @@ int sph_sim_step(sph_sim *sim, double dt, double t_stop, double *dt_taken) {
       return GSL_ETOL;
     }
   }
+  /* No particle limits the step (all cold and unaccelerated): only a stop
+   * time does (docs/physics.md 14.10). */
+  if (isinf(dt) && isinf(t_stop))
+    return sph_error(err, GSL_EINVAL,
+                     "no timestep limit at t = %.17g (every particle has c = "
+                     "0 and dv/dt = 0): give a stop time or a timestep",
+                     sim->t);
   const int clipped = dt >= t_stop - sim->t;
   if (clipped) dt = t_stop - sim->t;
 

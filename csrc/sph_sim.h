@@ -15,18 +15,21 @@
 /* The most dumps one run may write (sph_dump_count). */
 #define SPH_DUMPS_MAX 100000000L
 
+/* Parameters a scene declares (docs/physics.md 14.6) are "unset" by
+ * default, and then the scene's: width, gamma and the Riemann states NaN,
+ * eos "".  sph_params_resolve fills them in. */
 typedef struct {
   size_t n;                         /* particles. Default 200 */
-  double width;                     /* box [-width/2, width/2]. Default 1 */
+  double width;                     /* box [-width/2, width/2]. NaN */
   char scene[SPH_NAME_LEN];         /* Default "shock_tube" */
-  char eos[SPH_NAME_LEN];           /* Default "isothermal" */
+  char eos[SPH_NAME_LEN];           /* "" */
   char integrator[SPH_NAME_LEN];    /* Default "rk2" */
   char kernel[SPH_NAME_LEN];        /* Default "cubic_spline" */
   char mass[SPH_NAME_LEN];          /* mass rule. Default "lattice" */
   /* "": the scene's own (walls for particles of one's own). Default "" */
   char boundary[SPH_NAME_LEN];
   double amplitude;                 /* of the sound wave. Default 1e-4 */
-  double gamma;                     /* adiabatic index. Default 5/3 */
+  double gamma;                     /* adiabatic index. NaN */
   double cs;                        /* isothermal sound speed. Default 1 */
   double alpha, beta;               /* viscosity. Default 1, 2 */
   double alpha_u;                   /* conductivity. Default 1 */
@@ -39,6 +42,10 @@ typedef struct {
   double dt_min;                    /* adaptive dt floor. Default 1e-12 */
   long max_steps;                   /* 0: no limit. Default 0 */
   size_t max_order_changes;         /* per update; 0: n. Default 0 */
+  /* The riemann scene's states (rho, v, P) left and right of its diaphragm
+   * x0 (docs/physics.md 14.7); every other scene refuses them. NaN: Sod's
+   * (1, 0, 1) | (0.125, 0, 0.1) and x0 = 0. */
+  double left[3], right[3], x0;
 } sph_params;
 
 typedef struct sph_sim sph_sim;
@@ -60,7 +67,12 @@ typedef enum {
 /* Fill *par with the defaults above. */
 void sph_params_init(sph_params *par);
 
-/* Check every parameter; GSL_EINVAL naming the first bad one (in *err). */
+/* The scene's declared defaults (docs/physics.md 14.6) where *par leaves a
+ * parameter unset; nothing for an unknown scene (the check names it). */
+void sph_params_resolve(sph_params *par);
+
+/* Check every parameter (unset ones as resolved); GSL_EINVAL naming the
+ * first bad one (in *err). */
 int sph_params_check(const sph_params *par, sph_error_record *err);
 
 /* The bytes a simulation of par->n particles allocates. */
