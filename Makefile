@@ -30,8 +30,12 @@ build/libsph.so: $(LIB_SRC) $(HEADERS) | build
 build/test_engine: tests/c/test_engine.c $(LIB_SRC) $(HEADERS) | build
 	$(CC) $(WARN) $(CFLAGS) $(OPENMP) -Icsrc $(GSL_CFLAGS) -o $@ tests/c/test_engine.c $(LIB_SRC) $(GSL_LIBS) -lm
 
-check: build/test_engine
+build/test_scenes: tests/c/test_scenes.c $(LIB_SRC) $(HEADERS) | build
+	$(CC) $(WARN) $(CFLAGS) $(OPENMP) -Icsrc $(GSL_CFLAGS) -o $@ tests/c/test_scenes.c $(LIB_SRC) $(GSL_LIBS) -lm
+
+check: build/test_engine build/test_scenes
 	./build/test_engine
+	./build/test_scenes
 
 # AddressSanitizer and UBSan builds of the C tests and the binary, with
 # OpenMP, run on the tests, a short run, a run on two threads (N = 19998: the
@@ -41,7 +45,9 @@ sanitize: | build
 	mkdir -p build/sanitize
 	$(CC) $(WARN) $(SANITIZE) $(OPENMP) $(GSL_CFLAGS) -o build/sanitize/SPH csrc/main.c $(LIB_SRC) $(GSL_LIBS) -lm
 	$(CC) $(WARN) $(SANITIZE) $(OPENMP) -Icsrc $(GSL_CFLAGS) -o build/sanitize/test_engine tests/c/test_engine.c $(LIB_SRC) $(GSL_LIBS) -lm
+	$(CC) $(WARN) $(SANITIZE) $(OPENMP) -Icsrc $(GSL_CFLAGS) -o build/sanitize/test_scenes tests/c/test_scenes.c $(LIB_SRC) $(GSL_LIBS) -lm
 	./build/sanitize/test_engine
+	./build/sanitize/test_scenes
 	./build/sanitize/SPH -N 90 -e ideal -t 0.02 -q -f build/sanitize/run.tsv
 	./build/sanitize/SPH -i sound_wave -N 64 -e ideal -m leapfrog -k wendland_c2 --eta 1 -t 0.05 -q -f build/sanitize/wave.tsv
 	./build/sanitize/SPH --restart build/sanitize/run.tsv -t 0.03 -q -f build/sanitize/restart.tsv

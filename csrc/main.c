@@ -253,7 +253,7 @@ static int parse(int argc, char **argv, options *o) {
       case 'T': o->perf = 1; break;
       case OPT_RESTART: o->restart = optarg; break;
       case 'q': o->quiet = 1; break;
-      case OPT_GAMMA: err = parse_double(name, optarg, &p->gamma); break;
+      case OPT_GAMMA: err = parse_positive(name, optarg, &p->gamma); break;
       case OPT_ALPHA: err = parse_double(name, optarg, &p->alpha); break;
       case OPT_BETA: err = parse_double(name, optarg, &p->beta); break;
       case OPT_ALPHA_U: err = parse_double(name, optarg, &p->alpha_u); break;

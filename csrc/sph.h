@@ -8,6 +8,7 @@
 #include "sph_kernel.h"
 #include "sph_output.h"
 #include "sph_registry.h"
+#include "sph_scenes.h"
 #include "sph_sim.h"
 
 #define SPH_VERSION "0.1.0"

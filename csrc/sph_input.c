@@ -92,6 +92,15 @@ static int state(reader *r, const char *key, const char *value, double *out) {
               "commas) for '%s', found '%.60s'", key, value);
 }
 
+static int positive(reader *r, const char *key, const char *value,
+                    double *out) {
+  int status = number(r, key, value, out);
+  if (!status && !(*out > 0.0))
+    return fail(r, 1, "expected a number > 0 for '%s', found '%.40s'", key,
+                value);
+  return status;
+}
+
 static int flag(reader *r, const char *key, const char *value, int *out) {
   if (strcmp(value, "0") != 0 && strcmp(value, "1") != 0)
     return fail(r, 1, "expected 0 or 1 for '%s', found '%.40s'", key, value);
@@ -133,8 +142,9 @@ static int header_key(reader *r, sph_dump *d, header_extra *x,
   if (strcmp(key, "left") == 0) return state(r, key, value, p->left);
   if (strcmp(key, "right") == 0) return state(r, key, value, p->right);
   if (strcmp(key, "x0") == 0) return number(r, key, value, &p->x0);
-  if (strcmp(key, "box_width") == 0) return number(r, key, value, &p->width);
-  if (strcmp(key, "gamma") == 0) return number(r, key, value, &p->gamma);
+  /* 0 would mean "the scene's" (sph_params_init): refused here. */
+  if (strcmp(key, "box_width") == 0) return positive(r, key, value, &p->width);
+  if (strcmp(key, "gamma") == 0) return positive(r, key, value, &p->gamma);
   if (strcmp(key, "cs") == 0) return number(r, key, value, &p->cs);
   if (strcmp(key, "alpha") == 0) return number(r, key, value, &p->alpha);
   if (strcmp(key, "beta") == 0) return number(r, key, value, &p->beta);

@@ -48,13 +48,13 @@ struct sph_sim {
 void sph_params_init(sph_params *par) {
   memset(par, 0, sizeof *par);
   par->n = 200;
-  par->width = NAN;
+  par->width = 0.0;
   strcpy(par->scene, "shock_tube");
   strcpy(par->integrator, "rk2");
   strcpy(par->kernel, "cubic_spline");
   strcpy(par->mass, "lattice");
   par->amplitude = 1e-4;
-  par->gamma = NAN;
+  par->gamma = 0.0;
   par->cs = 1.0;
   par->alpha = 1.0;
   par->beta = 2.0;
@@ -78,9 +78,9 @@ void sph_params_resolve(sph_params *par) {
   const sph_scene_type *scene = sph_scene_lookup(par->scene);
   if (scene == NULL) return;
   const sph_scene_defaults *d = &scene->defaults;
-  if (isnan(par->width)) par->width = d->width;
+  if (par->width == 0.0) par->width = d->width;
   if (par->eos[0] == '\0') strcpy(par->eos, d->eos);
-  if (isnan(par->gamma)) par->gamma = d->gamma;
+  if (par->gamma == 0.0) par->gamma = d->gamma;
   if (!scene->user_states) return;
   const sph_riemann_problem *rp = scene->states;
   const double left[3] = {rp->left.rho, rp->left.v, rp->left.P},

@@ -16,11 +16,11 @@
 #define SPH_DUMPS_MAX 100000000L
 
 /* Parameters a scene declares (docs/physics.md 14.6) are "unset" by
- * default, and then the scene's: width, gamma and the Riemann states NaN,
- * eos "".  sph_params_resolve fills them in. */
+ * default, and then the scene's: width and gamma 0, eos "", the Riemann
+ * states NaN (x0 = 0 is a diaphragm).  sph_params_resolve fills them in. */
 typedef struct {
   size_t n;                         /* particles. Default 200 */
-  double width;                     /* box [-width/2, width/2]. NaN */
+  double width;                     /* box [-width/2, width/2]. 0 */
   char scene[SPH_NAME_LEN];         /* Default "shock_tube" */
   char eos[SPH_NAME_LEN];           /* "" */
   char integrator[SPH_NAME_LEN];    /* Default "rk2" */
@@ -29,7 +29,7 @@ typedef struct {
   /* "": the scene's own (walls for particles of one's own). Default "" */
   char boundary[SPH_NAME_LEN];
   double amplitude;                 /* of the sound wave. Default 1e-4 */
-  double gamma;                     /* adiabatic index. NaN */
+  double gamma;                     /* adiabatic index. 0 */
   double cs;                        /* isothermal sound speed. Default 1 */
   double alpha, beta;               /* viscosity. Default 1, 2 */
   double alpha_u;                   /* conductivity. Default 1 */

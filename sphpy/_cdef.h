@@ -35,6 +35,7 @@ typedef struct {
   double dt_min;
   long max_steps;
   size_t max_order_changes;
+  double left[3], right[3], x0;
   ...;
 } sph_params;
 
@@ -54,6 +55,35 @@ typedef enum {
 } sph_registry;
 const char *sph_registry_name(sph_registry r, size_t i);
 
+typedef struct {
+  double rho, v, P;
+} sph_state;
+typedef struct {
+  sph_state left, right;
+  double x0;
+} sph_riemann_problem;
+typedef struct {
+  double width;
+  const char *eos;
+  double gamma;
+  double end_time;
+  int windowed;
+  double window_lo, window_hi;
+} sph_scene_defaults;
+typedef struct {
+  const char *name;
+  ...;
+} sph_boundary_type;
+typedef struct {
+  const char *name;
+  const sph_boundary_type *boundary;
+  sph_scene_defaults defaults;
+  const sph_riemann_problem *states;
+  int user_states;
+  ...;
+} sph_scene_type;
+const sph_scene_type *sph_scene_lookup(const char *name);
+
 int sph_kernel_eval(const char *name, double q, double *w, double *dw,
                     double *d2w);
 double sph_lattice_sum(const char *name, double s);
@@ -69,6 +99,7 @@ typedef enum {
 } sph_field;
 
 void sph_params_init(sph_params *par);
+void sph_params_resolve(sph_params *par);
 int sph_params_check(const sph_params *par, sph_error_record *err);
 double sph_sim_memory(const sph_params *par);
 

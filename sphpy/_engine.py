@@ -61,6 +61,29 @@ def registry(name):
     return tuple(names)
 
 
+def scene_defaults(name):
+    """What scene `name` declares (csrc/sph_scenes.h, docs/physics.md 14.6):
+    a dict of width, boundary, eos, gamma, end_time and window ((lo, hi), or
+    None for the whole box); KeyError for an unknown scene."""
+    scene = lib.sph_scene_lookup(name.encode())
+    if scene == ffi.NULL:
+        raise KeyError(name)
+    d = scene.defaults
+    return dict(width=d.width, boundary=ffi.string(scene.boundary.name).decode(),
+                eos=ffi.string(d.eos).decode(), gamma=d.gamma, end_time=d.end_time,
+                window=(d.window_lo, d.window_hi) if d.windowed else None)
+
+
+def scene_states(name):
+    """The default (left, right, x0) of a scene whose states the user may
+    give (riemann: Sod's), each state (rho, v, P); None for the others."""
+    scene = lib.sph_scene_lookup(name.encode())
+    if scene == ffi.NULL or not scene.user_states:
+        return None
+    s = scene.states
+    return ((s.left.rho, s.left.v, s.left.P), (s.right.rho, s.right.v, s.right.P), s.x0)
+
+
 def energy_log_path(path):
     """The C engine's energy-log path for a TSV path (sph_output_energy_path)."""
     raw = str(path).encode()
@@ -72,7 +95,7 @@ def energy_log_path(path):
 
 def _params(n, width, *, scene="uniform", eos, gamma, cs, integrator, kernel, mass,
             boundary, amplitude, smoothing_length, timestep, alpha, beta, alpha_u, eta,
-            cfl, dt_min, max_steps, max_order_changes):
+            cfl, dt_min, max_steps, max_order_changes, left=None, right=None, x0=None):
     par = ffi.new("sph_params *")
     lib.sph_params_init(par)
     par.n = n
@@ -92,6 +115,13 @@ def _params(n, width, *, scene="uniform", eos, gamma, cs, integrator, kernel, ma
     par.dt_min = dt_min
     par.max_steps = max_steps or 0
     par.max_order_changes = max_order_changes or 0
+    # None: unset (NaN), the scene's (sph_params_init's values).
+    if left is not None:
+        par.left = list(left)
+    if right is not None:
+        par.right = list(right)
+    if x0 is not None:
+        par.x0 = x0
     return par
 
 

@@ -56,6 +56,19 @@ def _nonnegative(text):
     return value
 
 
+def _state(text):
+    """RHO,V,P: three finite numbers separated by commas (csrc/sph_input.c
+    sph_input_state; the riemann scene's checks follow in Simulation)."""
+    parts = text.split(",")
+    try:
+        state = tuple(_finite(part) for part in parts)
+    except ValueError:
+        state = ()
+    if len(state) != 3 or "_" in text:
+        raise ValueError("expected RHO,V,P (three finite numbers separated by commas)")
+    return state
+
+
 def _count(text):
     try:
         value = int(text, 10)
@@ -108,6 +121,7 @@ _PARAM_DEST = {
     "engine": "engine", "gamma": "gamma", "alpha": "alpha", "beta": "beta",
     "alpha_u": "alpha_u", "eta": "eta", "cfl": "cfl", "cs": "cs",
     "mass": "mass", "mass rule": "mass", "amplitude": "amplitude",
+    "left": "left", "right": "right", "x0": "x0",
 }
 
 # dest -> the first (short) name of each option of `sphpy run` with a value.
@@ -135,17 +149,19 @@ def _run_parser(sub):
     add("-s", "--smoothing-length", convert=_positive, metavar="H",
         help="fixed smoothing length (default: variable, h = eta m/rho)")
     add("-h", "--timestep", convert=_positive, metavar="DT", help="fixed timestep (default: adaptive)")
-    add("-t", "--duration", convert=_nonnegative, default=1.0, metavar="T",
-        help="duration (1.0; 0 writes the t = 0 state only)")
-    add("-d", "--dump-interval", convert=_positive, default=0.01, metavar="D",
-        help="dump interval (0.01)")
-    add("-w", "--width", convert=_positive, default=1.0, metavar="W", help="box width (1.0)")
+    add("-t", "--duration", convert=_nonnegative, metavar="T",
+        help="duration (the scene's end time: 1 for the report's scenes; 0 writes the "
+             "t = 0 state only)")
+    add("-d", "--dump-interval", convert=_positive, metavar="D",
+        help="dump interval (0.01; without -t the end time / 100)")
+    add("-w", "--width", convert=_positive, metavar="W",
+        help="box width (the scene's: 1 for the report's scenes)")
     add("-m", "--method", convert=_one_of(INTEGRATORS), default="rk2", metavar="M",
         help="integrator: " + " | ".join(INTEGRATORS) + " (rk2)")
     add("-i", "--init", convert=_one_of(SCENES), default="shock_tube", metavar="I",
         help="initial conditions: " + " | ".join(SCENES) + " (shock_tube)")
-    add("-e", "--eos", convert=_one_of(EOSES), default="isothermal", metavar="E",
-        help="equation of state: " + " | ".join(EOSES) + " (isothermal)")
+    add("-e", "--eos", convert=_one_of(EOSES), metavar="E",
+        help="equation of state: " + " | ".join(EOSES) + " (the scene's)")
     add("-k", "--kernel", convert=_one_of(KERNELS), default="cubic_spline", metavar="K",
         help="kernel: " + " | ".join(KERNELS) + " (cubic_spline)")
     p.add_argument("-T", action="store_true", dest="perf",
@@ -173,7 +189,13 @@ def _run_parser(sub):
              "-d defaults to the file's; -f names the new output")
     add("--engine", convert=_one_of(ENGINES), default="c", metavar="ENGINE",
         help="the C engine or its numpy twin: " + " | ".join(ENGINES) + " (c)")
-    for name, meaning, default, shown in (("gamma", "adiabatic index", 5 / 3, "5/3"),
+    add("--left", convert=_state, metavar="RHO,V,P",
+        help="the riemann scene's left state (Sod's: 1,0,1)")
+    add("--right", convert=_state, metavar="RHO,V,P",
+        help="the riemann scene's right state (Sod's: 0.125,0,0.1)")
+    add("--x0", convert=_finite, metavar="X", help="the riemann scene's diaphragm (0)")
+    for name, meaning, default, shown in (("gamma", "adiabatic index", None,
+                                           "the scene's: 5/3 for the report's scenes"),
                                           ("alpha", "viscosity alpha", 1.0, "1"),
                                           ("beta", "viscosity beta", 2.0, "2"),
                                           ("alpha-u", "conductivity", 1.0, "1"),
@@ -191,7 +213,7 @@ def _typed(args, dest):
     return getattr(args, "typed", {}).get(dest, (_OPTION_NAMES.get(dest, dest), None))
 
 
-_INVALID = re.compile(r"invalid (?P<name>[A-Za-z_ ]+?) ?= ?(?P<value>.*?)(?P<rest>(?: with |: ).*)",
+_INVALID = re.compile(r"invalid (?P<name>[A-Za-z_][A-Za-z0-9_ ]*?) ?= ?(?P<value>.*?)(?P<rest>(?: with |: ).*)",
                       re.S)
 
 
@@ -224,7 +246,7 @@ def _parameters(args):
                 timestep=args.timestep, alpha=args.alpha, beta=args.beta,
                 alpha_u=args.alpha_u, eta=args.eta, cfl=args.cfl, cs=args.cs,
                 engine=args.engine, kernel=args.kernel, mass=args.mass,
-                amplitude=args.amplitude)
+                amplitude=args.amplitude, left=args.left, right=args.right, x0=args.x0)
 
 
 # dest of an option -> Simulation's keyword, for the options a restart takes.
@@ -241,7 +263,7 @@ def _restart(args):
     from .simulation import Simulation
 
     typed = getattr(args, "typed", {})
-    for dest in ("n", "init", "mass", "amplitude"):
+    for dest in ("n", "init", "mass", "amplitude", "left", "right", "x0"):
         if dest in typed:
             return _fail(args, f"option {typed[dest][0]} cannot be given with --restart")
     if args.perf:
@@ -289,6 +311,14 @@ def _run(args):
             print("sphpy run: interrupted; the output ends with the current state",
                   file=sys.stderr)
             return 130
+    # The scene's end time without -t, and then its end time / 100 without -d
+    # (docs/physics.md 14.6; csrc/main.c parse).
+    from .simulation import scene_defaults
+    typed = getattr(args, "typed", {})
+    if "duration" not in typed:
+        args.duration = scene_defaults(args.init)["end_time"]
+    if "dump_interval" not in typed:
+        args.dump_interval = 0.01 if "duration" in typed else args.duration / 100
     # Checked before any set-up (and its warnings), as the binary does.
     if not args.duration / args.dump_interval * (1.0 - 1e-12) <= _DUMPS_MAX:
         return _fail(args, f"invalid until={args.duration!r} with "
@@ -354,8 +384,9 @@ def _perf_tests(args):
     STEM_sod_t0.tsv and its energy log STEM_sod_t0.ev, STEM being FILE without its
     extension (os.path.splitext, the rule of csrc/sph_output.c
     sph_output_stem).  The set-up warnings are not shown (nor by the binary)."""
-    from .simulation import Simulation
+    from .simulation import Simulation, scene_defaults
 
+    width = scene_defaults(args.init)["width"] if args.width is None else args.width
     stem = os.path.splitext(args.file)[0]
     timing, sod, sod_log = (stem + "_density_timing.tsv", stem + "_sod_t0.tsv",
                             stem + "_sod_t0.ev")
@@ -372,7 +403,7 @@ def _perf_tests(args):
                 for n in PERF_SIZES:
                     seconds = {}
                     for fixed in (False, True):
-                        h = 1.3 * args.width / n if fixed else None
+                        h = 1.3 * width / n if fixed else None
                         with Simulation(args.init, **dict(params, n=n, smoothing_length=h)) as sim:
                             seconds[fixed] = _time_density(sim)
                     out.write(f"{n}\t{seconds[True]:.6e}\t{seconds[False]:.6e}\n")

@@ -65,7 +65,8 @@ MASS_FIELD = "m"
 
 #: Header keys in the order they are written. ``smoothlength`` appears only for a
 #: fixed smoothing length, ``timestep`` only for a fixed timestep, ``gamma``
-#: only for the ideal gas and ``start_time`` only for a run that does not start
+#: only for the ideal gas, ``left``, ``right`` (each ``RHO,V,P``) and ``x0``
+#: only for the riemann scene, and ``start_time`` only for a run that does not start
 #: at t = 0 (``duration`` is then the time the run spans, so that the original's
 #: plot.py, which rebuilds the frame times from 0, sees the right intervals). Keys not listed here are written after these, in the
 #: order given, and are accepted (and kept) by the reader.
@@ -92,6 +93,9 @@ HEADER_KEYS = (
     "cfl",
     "mass_rule",
     "boundary",
+    "left",
+    "right",
+    "x0",
     "start_time",
     "masses",
 )
@@ -101,7 +105,9 @@ ENERGY_COLUMNS = ("t", "steps", "dt", "kinetic", "internal", "total", "momentum"
 
 _INT_KEYS = frozenset({"N", "var_smoothlength", "adap_timestep"})
 _STR_KEYS = frozenset({"kernel", "method", "init", "EOS", "mass_rule", "boundary", "masses"})
-_FLOAT_KEYS = frozenset(HEADER_KEYS) - _INT_KEYS - _STR_KEYS
+#: The riemann scene's states, (rho, v, P) written RHO,V,P (csrc/sph_output.c).
+_STATE_KEYS = frozenset({"left", "right"})
+_FLOAT_KEYS = frozenset(HEADER_KEYS) - _INT_KEYS - _STR_KEYS - _STATE_KEYS
 
 _INT_RE = re.compile(r"[+-]?[0-9]+\Z")
 _KEY_RE = re.compile(r"[^\s=]+\Z")
@@ -132,6 +138,13 @@ def energy_log_path(tsv_path) -> str:
 
 
 def _format_value(key, value) -> str:
+    if key in _STATE_KEYS:
+        if not (isinstance(value, (tuple, list)) and len(value) == 3 and
+                all(isinstance(v, numbers.Real) and math.isfinite(v) for v in value)):
+            raise InvalidParameterError(
+                f"header value for {key!r} must be three finite numbers (rho, v, P), "
+                f"got {value!r}")
+        return ",".join(_FMT(float(v)) for v in value)
     if isinstance(value, (bool, np.bool_)):
         return "1" if value else "0"
     if isinstance(value, numbers.Integral):
@@ -197,6 +210,8 @@ def run_header(params: dict, scene: str, mass: float, duration: float,
         header[key] = params[key]
     header["mass_rule"] = params["mass"]
     header["boundary"] = params["boundary"]
+    if scene == "riemann":
+        header.update(left=tuple(params["left"]), right=tuple(params["right"]), x0=params["x0"])
     if start_time != 0.0:
         header["start_time"] = float(start_time)
     if masses is not None and _unequal(masses):
@@ -414,6 +429,15 @@ def _convert_value(key, value, name):
         return result
     if key in _STR_KEYS:
         return value
+    if key in _STATE_KEYS:
+        try:
+            state = tuple(float(v) for v in value.split(","))
+        except ValueError:
+            state = ()
+        if len(state) != 3 or "_" in value or not all(map(math.isfinite, state)):
+            raise _error(name, 1, f"expected RHO,V,P (three finite numbers) for {key!r}, "
+                                  f"found {value!r}")
+        return state
     if _INT_RE.match(value) and key not in _FLOAT_KEYS:
         return int(value)
     try:

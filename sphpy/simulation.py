@@ -41,6 +41,57 @@ MASS_RULES = _names("mass_rules", reference.MASS_RULES)
 BOUNDARIES = _names("boundaries", reference.BOUNDARIES)
 ENGINES = ("c", "python")
 
+# TEMPORARY, to remove at the merge with the twin's scenes (which defines
+# reference.SCENE_DEFAULTS): without it, the report's scenes' defaults.
+_TWIN_DEFAULTS = getattr(reference, "SCENE_DEFAULTS", None) or {
+    name: dict(width=1.0, boundary=boundary, eos="isothermal", gamma=5 / 3, end_time=1.0,
+               window=None)
+    for name, boundary in reference.SCENE_BOUNDARY.items()}
+
+
+def scene_defaults(name: str) -> dict:
+    """What scene `name` declares (docs/physics.md 14.6), used for whatever a
+    `Simulation` or `Simulation.run` is not given: a dict of ``width``,
+    ``boundary``, ``eos``, ``gamma``, ``end_time`` and ``window``, the classic
+    domain ``(lo, hi)`` the scene is compared with its solution in (None: the
+    whole box).  Read from the C engine's scene table, or without the compiled
+    engine from the twin's."""
+    _choice("scene", name, SCENES)
+    try:
+        from ._engine import scene_defaults as c_defaults
+    except ImportError:
+        return dict(_TWIN_DEFAULTS[name])
+    return c_defaults(name)
+
+
+def _scene_states(name):
+    """The default (left, right, x0) of a scene whose states the user gives
+    (riemann: Sod's), or None for the others; without the compiled engine the
+    twin's (None: it takes its own defaults)."""
+    try:
+        from ._engine import scene_states
+    except ImportError:
+        return (None, None, None) if name == "riemann" else None
+    return scene_states(name)
+
+
+def _state(name, value):
+    """A Riemann state (rho, v, P): rho > 0, P >= 0, all finite (14.7)."""
+    rule = "(rho, v, P): three finite numbers, rho > 0 and P >= 0"
+    if isinstance(value, (str, bytes)):
+        raise _bad(name, value, rule)
+    try:
+        state = tuple(value)
+    except TypeError:
+        raise _bad(name, value, rule) from None
+    if len(state) != 3 or not all(isinstance(v, numbers.Real) and not isinstance(v, bool)
+                                  for v in state):
+        raise _bad(name, value, rule)
+    rho, v, P = (float(s) for s in state)
+    if not (all(map(math.isfinite, (rho, v, P))) and rho > 0 and P >= 0):
+        raise _bad(name, value, rule)
+    return (rho, v, P)
+
 
 def _show(value):
     """A value as the user would write it (plain numbers, not np.float64(...))."""
@@ -146,15 +197,19 @@ class Simulation:
     the engine's memory is freed once no view of it is left.
     """
 
-    def __init__(self, scene: str = "shock_tube", n: int = 200, width: float = 1.0,
-                 eos: str = "isothermal", gamma: float = 5 / 3, integrator: str = "rk2",
+    def __init__(self, scene: str = "shock_tube", n: int = 200, width: float | None = None,
+                 eos: str | None = None, gamma: float | None = None, integrator: str = "rk2",
                  smoothing_length: float | None = None, timestep: float | None = None,
                  alpha: float = 1.0, beta: float = 2.0, alpha_u: float = 1.0, eta: float = 1.3,
                  cfl: float = 0.25, cs: float = 1.0, engine: str = "c",
                  kernel: str = "cubic_spline", mass: str = "lattice", amplitude: float = 1e-4,
                  dt_min: float = 1e-12, max_steps: int | None = None,
-                 max_order_changes: int | None = None):
+                 max_order_changes: int | None = None, left=None, right=None,
+                 x0: float | None = None):
         self.scene = _choice("scene", scene, SCENES)
+        declared = scene_defaults(scene)
+        self._end_time = declared["end_time"]
+        self._dump_interval = declared["end_time"] / 100
         params = self._check(n=_count("n", n, 1), scene=scene, width=width, eos=eos,
                              gamma=gamma, integrator=integrator,
                              smoothing_length=smoothing_length,
@@ -163,7 +218,8 @@ class Simulation:
                              engine=engine, kernel=kernel, mass=mass,
                              amplitude=amplitude, dt_min=dt_min,
                              max_steps=max_steps,
-                             max_order_changes=max_order_changes)
+                             max_order_changes=max_order_changes,
+                             left=left, right=right, x0=x0)
         self._start(None, params)
 
     @classmethod
@@ -177,11 +233,12 @@ class Simulation:
         as for the constructor (without `scene`, `n` and `amplitude`)."""
         self = cls.__new__(cls)
         self.scene = "custom"
+        self._end_time = self._dump_interval = None  # nothing declared
         self._from_arrays(x, v, u, m, width, boundary, params)
         return self
 
     #: Parameters that make initial conditions, which a restart has already.
-    _INITIAL = ("scene", "n", "amplitude", "mass")
+    _INITIAL = ("scene", "n", "amplitude", "mass", "left", "right", "x0")
 
     @classmethod
     def from_tsv(cls, path, frame: int = -1, **overrides) -> Simulation:
@@ -217,7 +274,7 @@ class Simulation:
         params = _header_params(header, data.path)
         params.update(overrides)
         boundary = params.pop("boundary", None) or (
-            "walls" if scene == "custom" else reference.SCENE_BOUNDARY[scene])
+            "walls" if scene == "custom" else scene_defaults(scene)["boundary"])
         t = float(data.times[frame])
         if not math.isfinite(t):
             raise InvalidParameterError(
@@ -225,6 +282,10 @@ class Simulation:
                 "per frame beside it, and no dump_interval in the header")
         self = cls.__new__(cls)
         self.scene = scene
+        # run(until=None): the end the file's run aimed at, its dump interval.
+        planned = header.get("start_time", 0.0) + header.get("duration", math.nan)
+        self._end_time = planned if math.isfinite(planned) else None
+        self._dump_interval = header.get("dump_interval", 0.01)
         self._from_arrays(data.x[frame], data.v[frame], data.u[frame], data.m[frame],
                           params.pop("width"), boundary, params, restart=(data.h[frame], t))
         return self
@@ -233,7 +294,8 @@ class Simulation:
         x = _array("x", x)
         arrays = dict(x=x, v=_array("v", v, x.size), u=_array("u", u, x.size),
                       m=_array("m", m, x.size))
-        params = self._check(n=x.size, boundary=_choice("boundary", boundary, BOUNDARIES),
+        params = self._check(n=x.size, scene=self.scene,
+                             boundary=_choice("boundary", boundary, BOUNDARIES),
                              width=width, **params)
         half = 0.5 * params["width"]
         step = np.diff(x)
@@ -256,21 +318,43 @@ class Simulation:
         self._start(arrays, params, restart)
 
     @staticmethod
-    def _check(n, scene=None, boundary=None, width=1.0, eos="isothermal", gamma=5 / 3,
+    def _check(n, scene=None, boundary=None, width=None, eos=None, gamma=None,
                integrator="rk2", smoothing_length=None, timestep=None, alpha=1.0, beta=2.0,
                alpha_u=1.0, eta=1.3, cfl=0.25, cs=1.0, engine="c",
                kernel="cubic_spline", mass="lattice", amplitude=1e-4, dt_min=1e-12,
-               max_steps=None, max_order_changes=None):
-        width = _number("width", width, 0.0, low_open=True)
+               max_steps=None, max_order_changes=None, left=None, right=None, x0=None):
+        # None: the scene's declared value; particles of one's own (scene None
+        # or "custom") have the report's, uniform's (csrc/sph_sim.c resolves
+        # them against the restart's stand-in scene, uniform, the same way).
+        declared = scene_defaults(scene if scene in SCENES else "uniform")
+        width = _number("width", declared["width"] if width is None else width, 0.0,
+                        low_open=True)
         kernel = _choice("kernel", kernel, KERNELS)
         if boundary is None:
-            boundary = reference.SCENE_BOUNDARY[scene]
+            boundary = declared["boundary"]
         h_cap = _h_cap(width, boundary, kernel)
+        states = _scene_states(scene) if scene in SCENES else None
+        if states is None:
+            for name, value in (("left", left), ("right", right), ("x0", x0)):
+                if value is not None:
+                    raise InvalidParameterError(
+                        f"invalid {name}={_show(value)}: the states are for the riemann scene "
+                        f"only, not for scene {scene or 'custom'!r}")
+        else:
+            left = states[0] if left is None else _state("left", left)
+            right = states[1] if right is None else _state("right", right)
+            x0 = states[2] if x0 is None else x0
+            if x0 is not None:
+                half = 0.5 * width
+                x0 = _number("x0", x0)
+                if not -half < x0 < half:
+                    raise _bad("x0", x0, f"strictly inside the box ({-half:g}, {half:g})")
         return dict(
-            n=n, width=width, boundary=boundary,
+            n=n, width=width, boundary=boundary, left=left, right=right, x0=x0,
             amplitude=_number("amplitude", amplitude, -1.0, low_open=True, high=1.0),
-            eos=_choice("eos", eos, EOSES),
-            gamma=_number("gamma", gamma, 1.0, low_open=True),
+            eos=_choice("eos", declared["eos"] if eos is None else eos, EOSES),
+            gamma=_number("gamma", declared["gamma"] if gamma is None else gamma, 1.0,
+                          low_open=True),
             integrator=_choice("integrator", integrator, INTEGRATORS),
             kernel=kernel, mass=_choice("mass", mass, MASS_RULES),
             smoothing_length=_number("smoothing_length", smoothing_length, 0.0,
@@ -308,12 +392,16 @@ class Simulation:
                     raise InvalidParameterError(f"{key} is not supported by engine='python'")
             try:
                 mass, amplitude = engine_params.pop("mass"), engine_params.pop("amplitude")
+                # The riemann scene's states, to the twin only for it.
+                states = {key: engine_params.pop(key) for key in ("left", "right", "x0")}
+                if self.scene != "riemann":
+                    states = {}
                 if arrays is None:
                     arrays = dict(zip("xvum", reference.scene(
                         self.scene, params["n"], params["width"], eos=params["eos"],
                         gamma=params["gamma"], cs=params["cs"], kernel=params["kernel"],
                         eta=params["eta"], smoothing_length=params["smoothing_length"],
-                        mass=mass, amplitude=amplitude)))
+                        mass=mass, amplitude=amplitude, **states)))
                 self._engine = reference.Engine(arrays["x"], arrays["v"], arrays["u"],
                                                 arrays["m"], params["width"], **engine_params)
                 if restart is not None:
@@ -454,13 +542,15 @@ class Simulation:
             return self._live.writer(path, until, dump_interval, None)
         return _PythonOutput(self, path, self.header(until - self.t, dump_interval))
 
-    def run(self, until: float, dump_interval: float | None = None, output=None,
+    def run(self, until: float | None = None, dump_interval: float | None = None, output=None,
             progress: bool | None = None) -> None:
-        """Advance to t = `until` (>= t) exactly.
+        """Advance to t = `until` (>= t) exactly; None: the scene's end time
+        (`scene_defaults`; for `from_tsv`, the end the file's run aimed at).
 
         With `output` (a path), write the TSV log and its `.ev` energy log
         as the binary does: the current state, then a dump every
-        `dump_interval` (default 0.01) from it and the final state (only the
+        `dump_interval` (default 0.01; with `until` None too, the scene's end
+        time / 100, or the file's for `from_tsv`) from it and the final state (only the
         current state when until = t); without output or dump_interval the
         run is not stopped at dump times.  With an adaptive timestep the
         steps are clipped so that each dump is at its dump time exactly; with
@@ -472,6 +562,13 @@ class Simulation:
         the exception propagates.  `progress`: show a progress bar (default:
         when stderr is a terminal).
         """
+        if until is None:
+            if self._end_time is None:
+                raise InvalidParameterError(
+                    f"until is required: scene {self.scene!r} declares no end time")
+            until = self._end_time
+            if dump_interval is None and output is not None:
+                dump_interval = self._dump_interval
         until = _number("until", until)
         t0 = self.t
         if not until >= t0:
@@ -564,9 +661,10 @@ def _header_params(header, path):
     for flag, key in ((fixed_h, "smoothlength"), (fixed_dt, "timestep")):
         if flag and key not in header:
             raise InvalidParameterError(f"{path}: a fixed {key} without {key}=... in the header")
-    params = dict(width=get("box_width", 1.0), kernel=get("kernel", "cubic_spline"),
-                  integrator=get("method", "rk2"), eos=get("EOS", "isothermal"),
-                  gamma=get("gamma", 5 / 3), cs=get("cs", 1.0), alpha=get("alpha", 1.0),
+    # Width, EOS and gamma left out (the original's files): the scene's.
+    params = dict(width=get("box_width", None), kernel=get("kernel", "cubic_spline"),
+                  integrator=get("method", "rk2"), eos=get("EOS", None),
+                  gamma=get("gamma", None), cs=get("cs", 1.0), alpha=get("alpha", 1.0),
                   beta=get("beta", 2.0), alpha_u=get("alpha_u", 1.0), eta=get("eta", 1.3),
                   cfl=get("cfl", 0.25),
                   smoothing_length=header["smoothlength"] if fixed_h else None,
@@ -574,6 +672,9 @@ def _header_params(header, path):
                   mass=get("mass_rule", "lattice"))
     if "boundary" in header:
         params["boundary"] = header["boundary"]
+    for key in ("left", "right", "x0"):  # the riemann scene's
+        if key in header:
+            params[key] = header[key]
     return params
 
 

@@ -37,6 +37,7 @@ static sph_params defaults(const char *scene, size_t n) {
   sph_params_init(&par);
   strcpy(par.scene, scene);
   par.n = n;
+  sph_params_resolve(&par); /* the scene's width, EOS and gamma, explicit */
   return par;
 }
 
