@@ -51,6 +51,9 @@ sanitize: | build
 	./build/sanitize/SPH -N 90 -e ideal -t 0.02 -q -f build/sanitize/run.tsv
 	./build/sanitize/SPH -i sound_wave -N 64 -e ideal -m leapfrog -k wendland_c2 --eta 1 -t 0.05 -q -f build/sanitize/wave.tsv
 	./build/sanitize/SPH --restart build/sanitize/run.tsv -t 0.03 -q -f build/sanitize/restart.tsv
+	./build/sanitize/SPH -i noh -N 100 -t 0.05 -q -f build/sanitize/noh.tsv
+	./build/sanitize/SPH -i riemann --left 1,0.5,2 --right 0.2,0,0.1 --x0 0.1 -N 100 -t 0.02 -q -f build/sanitize/riemann.tsv
+	./build/sanitize/SPH --restart build/sanitize/riemann.tsv -t 0.03 -q -f build/sanitize/riemann2.tsv
 	head -c 20000 build/sanitize/run.tsv > build/sanitize/cut.tsv
 	./build/sanitize/SPH --restart build/sanitize/cut.tsv -t 0.03 -q -f build/sanitize/restart.tsv
 	OMP_NUM_THREADS=2 ./build/sanitize/SPH -N 19998 -e ideal -t 0.0002 -d 0.0001 -q -f build/sanitize/threads.tsv
