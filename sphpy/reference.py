@@ -98,7 +98,7 @@ import numpy as np
 from .errors import ConvergenceError, InvalidParameterError, NumericalError, TimestepError
 
 __all__ = ["Kernel", "KERNELS", "SCENES", "EOS_NAMES", "INTEGRATORS", "CFL_STABLE", "MASS_RULES",
-           "BOUNDARIES", "SCENE_BOUNDARY", "scene", "lattice_sum", "lattice_ratio", "dump_times",
+           "BOUNDARIES", "SCENE_BOUNDARY", "SCENE_DEFAULTS", "VISCOSITIES", "scene", "lattice_sum", "lattice_ratio", "dump_times",
            "Engine", "count_inversions"]
 
 
@@ -413,13 +413,43 @@ def lattice_ratio(kernel, eta):
 
 EOS_NAMES = ("isothermal", "ideal")
 INTEGRATORS = ("euler", "rk2", "leapfrog")
-SCENES = ("uniform", "colliding_streams", "shock_tube", "sound_wave")
+
+#: How alpha is set (docs/physics.md 7.2-7.4): one alpha for every pair, or a per-particle alpha
+#: driven by Morris & Monaghan's (1997) or Cullen & Dehnen's (2010) switch.
+VISCOSITIES = ("fixed", "mm97", "cd10")
+MM97_L = 0.1     # 7.3: tau = h / (l c)
+CD10_L = 0.05    # 7.4: tau = H / (2 l vsig)
+SCENES = ("uniform", "colliding_streams", "shock_tube", "sound_wave", "riemann", "toro1", "toro2",
+          "toro3", "toro4", "toro5", "shu_osher", "blast_wave", "noh", "leblanc")
 
 #: The boundaries (docs/physics.md section 12): reflecting walls by mirror images (12.1) and the
 #: periodic box (12.2); and the one each scene names (12.2, last paragraph).
 BOUNDARIES = ("walls", "periodic")
-SCENE_BOUNDARY = {"uniform": "walls", "colliding_streams": "walls", "shock_tube": "walls",
-                  "sound_wave": "periodic"}
+SCENE_BOUNDARY = {name: "periodic" if name == "sound_wave" else "walls" for name in SCENES}
+
+
+def _defaults(width, eos, gamma, end_time, window=None):
+    return dict(width=width, eos=eos, gamma=gamma, end_time=end_time, window=window)
+
+
+#: What each scene declares (docs/physics.md 14.6): box width, boundary, equation of state,
+#: gamma, end time, and the window (lo, hi) of its classic domain (None: the whole box).
+SCENE_DEFAULTS = {name: dict(boundary=SCENE_BOUNDARY[name], **values) for name, values in {
+    "uniform": _defaults(1.0, "isothermal", 5.0 / 3.0, 1.0),
+    "colliding_streams": _defaults(1.0, "isothermal", 5.0 / 3.0, 1.0),
+    "shock_tube": _defaults(1.0, "isothermal", 5.0 / 3.0, 1.0),
+    "sound_wave": _defaults(1.0, "isothermal", 5.0 / 3.0, 1.0),
+    "riemann": _defaults(1.0, "ideal", 1.4, 0.2),
+    "toro1": _defaults(1.0, "ideal", 1.4, 0.25, (-0.5, 0.5)),
+    "toro2": _defaults(1.4, "ideal", 1.4, 0.15, (-0.5, 0.5)),
+    "toro3": _defaults(1.0, "ideal", 1.4, 0.012, (-0.5, 0.5)),
+    "toro4": _defaults(1.0, "ideal", 1.4, 0.035, (-0.5, 0.5)),
+    "toro5": _defaults(3.6, "ideal", 1.4, 0.035, (-0.5, 0.5)),
+    "shu_osher": _defaults(29.8, "ideal", 1.4, 1.8, (-5.0, 5.0)),
+    "blast_wave": _defaults(1.0, "ideal", 1.4, 0.038),
+    "noh": _defaults(2.0, "ideal", 5.0 / 3.0, 0.6, (-0.35, 0.35)),
+    "leblanc": _defaults(9.0, "ideal", 5.0 / 3.0, 6.0),
+}.items()}
 
 #: The largest adaptive timestep factor of each integrator found stable at every N and scene of
 #: the stability map (figures/stability_cfl.png, docs/physics.md section 10); above it the
@@ -462,9 +492,11 @@ def _lattice_factor(K, mass, s_variable, smoothing_length, dx):
 
 
 def scene(name, n, width, eos="isothermal", gamma=5.0 / 3.0, cs=1.0, *, kernel="cubic_spline",
-          eta=1.3, smoothing_length=None, mass="lattice", amplitude=1e-4):
+          eta=1.3, smoothing_length=None, mass="lattice", amplitude=1e-4, left=None, right=None,
+          x0=None):
     """Initial conditions (x, v, u, m), float64 arrays of length n, x sorted, box [-L/2, L/2]
-    (docs/physics.md section 14). The boundary a scene runs with is SCENE_BOUNDARY[name].
+    (docs/physics.md section 14). The boundary a scene runs with is SCENE_BOUNDARY[name], its
+    defaults SCENE_DEFAULTS[name] (14.6).
 
     u is always set as for the ideal gas, u = P/((gamma-1) rho) with the scene's P and rho;
     an isothermal run simply carries it unchanged.
@@ -476,12 +508,12 @@ def scene(name, n, width, eos="isothermal", gamma=5.0 / 3.0, cs=1.0, *, kernel="
     fixed h each state has s = h/dx of its own spacing dx. kernel, eta and smoothing_length
     are used only for mass = "lattice" (and should be those of the run).
 
-    sound_wave (section 14.5; periodic): rho = 1 + A sin kx, v = A c sin kx, k = 2 pi/L,
-    A = `amplitude` (ignored by the other scenes), carried by equal masses at the x_i where
-    M(x_i) = (x_i + L/2) - (A/k)(cos k x_i + 1) = (i + 1/2) dx (rho0 = 1), found by Newton's
-    method from the lattice until a step is below 1e-15 L. c = sqrt(gamma) (ideal gas,
-    P0 = rho0 = 1) or cs (isothermal). Ideal gas: u = P/((gamma-1) rho) with
-    P = 1 + gamma A sin kx and rho = 1 + A sin kx at x_i; isothermal: u = 1/(gamma-1).
+    sound_wave (14.5; periodic): rho = 1 + A sin kx, v = A c sin kx, k = 2 pi/L, A = `amplitude`
+    (ignored by the other scenes). riemann (14.7): `left` and `right` states (rho, v, P), the
+    diaphragm at `x0` (defaults Sod's states and 0; only this scene takes them); toro1 ... toro5
+    (14.8) and leblanc (14.12) are riemann with their states; shock_tube (14.4) is riemann with
+    Sod's states and its own N_L rule and warning. shu_osher (14.9), noh (14.10: the colliding
+    streams of a cold gas), blast_wave (14.11).
     """
     n = int(n)
     L = float(width)
@@ -493,6 +525,11 @@ def scene(name, n, width, eos="isothermal", gamma=5.0 / 3.0, cs=1.0, *, kernel="
         raise InvalidParameterError(f"unknown scene {name!r} (known: {', '.join(SCENES)})")
     if mass not in MASS_RULES:
         raise InvalidParameterError(f"unknown mass rule {mass!r} (known: {', '.join(MASS_RULES)})")
+    for key, value in (("left", left), ("right", right), ("x0", x0)):
+        if value is not None and name != "riemann":
+            raise InvalidParameterError(
+                f"invalid {key}={value!r}: only the riemann scene takes left, right and x0 "
+                f"(not {name})")
     s_variable = None
     if mass == "lattice":
         K = _kernel(kernel)
@@ -505,41 +542,163 @@ def scene(name, n, width, eos="isothermal", gamma=5.0 / 3.0, cs=1.0, *, kernel="
                     f"invalid smoothing length {smoothing_length!r}: must be finite and > 0")
     else:
         K = None
-    i = np.arange(n, dtype=float)
-    if name in ("uniform", "colliding_streams"):
-        x = (i + 0.5) * L / n - L / 2          # lattice, rho0 = 1
-        m = np.full(n, L / n)
-        if mass == "lattice":
-            m = m / _lattice_factor(K, mass, s_variable, smoothing_length, L / n)
-        u = np.full(n, 1.0 / (gamma - 1.0))      # P = 1, rho = 1
-        v = np.zeros(n)
-        if name == "colliding_streams":
-            v0 = cs if eos == "isothermal" else math.sqrt(gamma)   # sqrt(gamma P/rho), P/rho = 1
-            v = np.where(x < 0.0, v0, np.where(x > 0.0, -v0, 0.0))
-        return x, v, u, m
+
+    def factor(dx):
+        """1 + b of a uniform state of spacing dx."""
+        return _lattice_factor(K, mass, s_variable, smoothing_length, dx)
+
+    if name in ("uniform", "colliding_streams", "noh", "blast_wave"):
+        return _lattice_scene(name, n, L, eos, gamma, cs, factor)
     if name == "sound_wave":
-        return _sound_wave(n, L, eos, gamma, cs, float(amplitude),
-                           _lattice_factor(K, mass, s_variable, smoothing_length, L / n))
-    # shock_tube
-    n_left = int(math.floor(8.0 * n / 9.0 + 0.5))   # round half up (not Python's banker's)
-    n_right = n - n_left
-    if n % 9 != 0:
-        warnings.warn(f"shock_tube: N={n} is not a multiple of 9, so the density ratio "
-                      f"is {n_left}/{n_right} instead of 8", stacklevel=2)
+        return _sound_wave(n, L, eos, gamma, cs, float(amplitude), factor(L / n))
+    if name == "shu_osher":
+        return _shu_osher(n, L, gamma, factor)
+    if name == "shock_tube":
+        n_left = int(math.floor(8.0 * n / 9.0 + 0.5))   # round half up (not Python's banker's)
+        if n % 9 != 0:
+            warnings.warn(f"shock_tube: N={n} is not a multiple of 9, so the density ratio "
+                          f"is {n_left}/{n - n_left} instead of 8", stacklevel=2)
+        return _two_lattices(name, n, L, *SOD, 0.0, gamma, factor, n_left)
+    if name == "riemann":
+        states = _riemann_states(n, L, SOD[0] if left is None else left,
+                                 SOD[1] if right is None else right, 0.0 if x0 is None else x0)
+    else:
+        states = RIEMANN_STATES[name](gamma)
+    return _two_lattices(name, n, L, *states, gamma, factor)
+
+
+#: Sod's states (rho, v, P), left and right (14.4, 14.7; Toro's test 1).
+SOD = ((1.0, 0.0, 1.0), (0.125, 0.0, 0.1))
+
+#: The states and diaphragm of the scenes built as `riemann` (14.8, 14.12), functions of gamma.
+RIEMANN_STATES = {
+    "toro1": lambda gamma: (*SOD, 0.0),
+    "toro2": lambda gamma: ((1.0, -2.0, 0.4), (1.0, 2.0, 0.4), 0.0),
+    "toro3": lambda gamma: ((1.0, 0.0, 1000.0), (1.0, 0.0, 0.01), 0.0),
+    "toro4": lambda gamma: ((1.0, 0.0, 0.01), (1.0, 0.0, 100.0), 0.0),
+    "toro5": lambda gamma: ((5.99924, 19.5975, 460.894), (5.99242, -6.19633, 46.0950), 0.0),
+    "leblanc": lambda gamma: ((1.0, 0.0, (gamma - 1.0) * 1e-1),
+                              (1e-3, 0.0, (gamma - 1.0) * 1e-10), -1.5),
+}
+
+#: Shu & Osher's (1989) post-shock state (rho, v, P) left of x0 = -4 (14.9).
+SHU_OSHER_LEFT = (3.857143, 2.629369, 10.33333)
+SHU_OSHER_X0 = -4.0
+
+
+def _riemann_states(n, L, left, right, x0):
+    """The checked (left, right, x0) of the riemann scene (14.7): rho > 0, P >= 0, every value
+    finite, -L/2 < x0 < L/2, N >= 2."""
+    checked = []
+    for key, state in (("left", left), ("right", right)):
+        try:
+            rho, v, P = (float(value) for value in state)
+        except (TypeError, ValueError):
+            raise InvalidParameterError(
+                f"invalid {key}={state!r}: must be three numbers (rho, v, P)") from None
+        if not (all(math.isfinite(value) for value in (rho, v, P)) and rho > 0.0 and P >= 0.0):
+            raise InvalidParameterError(
+                f"invalid {key}={state!r}: rho must be > 0, P >= 0, every value finite")
+        checked.append((rho, v, P))
+    try:
+        x0 = float(x0)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(f"invalid x0={x0!r}: must be a real number") from None
+    if not -L / 2 < x0 < L / 2:
+        raise InvalidParameterError(f"invalid x0={x0!r}: must lie inside the box "
+                                    f"(-{L / 2!r}, {L / 2!r})")
+    if n < 2:
+        raise InvalidParameterError(f"riemann needs at least 2 particles, got n={n}")
+    return (*checked, x0)
+
+
+def _two_lattices(name, n, L, left, right, x0, gamma, factor, n_left=None):
+    """The riemann construction (14.7): equal masses on two lattices, [-L/2, x0] and [x0, L/2],
+    whose spacings carry the density ratio. N_L = floor(N rho_L l_L / (rho_L l_L + rho_R l_R)
+    + 1/2) in 1 ... N - 1 unless given (the shock tube's rule, 14.4); m = rho_L dx_L / (1 + b),
+    with a fixed h each side its own b. Warns when the right lattice's density rho_L dx_L / dx_R
+    is off rho_R by more than 1e-3 (relative), unless N_L was given."""
+    (rho_l, v_l, p_l), (rho_r, v_r, p_r) = left, right
     half = L / 2
-    m = np.full(n, 1.0 * half / n_left)              # rho_L = 1
-    if mass == "lattice":
-        # left: rho_L dx_L / (1 + b_L) = (L/2)/N_L / (1 + b_L); right: rho_R dx_R / (1 + b_R)
-        # with rho_R = N_R/N_L nominal, dx_R = (L/2)/N_R, i.e. the same (L/2)/N_L / (1 + b_R)
-        m[:n_left] /= _lattice_factor(K, mass, s_variable, smoothing_length, half / n_left)
-        if n_right:
-            m[n_left:] /= _lattice_factor(K, mass, s_variable, smoothing_length, half / n_right)
-    x_left = -half + (np.arange(n_left) + 0.5) * half / n_left
-    x_right = (np.arange(n_right) + 0.5) * half / max(n_right, 1)
-    x = np.concatenate([x_left, x_right])
-    u = np.concatenate([np.full(n_left, 1.0 / (gamma - 1.0)),      # P_L = 1, rho_L = 1
-                        np.full(n_right, 0.8 / (gamma - 1.0))])    # P_R = 0.1, rho_R = 0.125
-    return x, np.zeros(n), u, m
+    l_left, l_right = x0 + half, half - x0
+    warn = n_left is None
+    if warn:
+        share = n * rho_l * l_left / (rho_l * l_left + rho_r * l_right)
+        n_left = min(max(int(math.floor(share + 0.5)), 1), n - 1)
+    n_right = n - n_left
+    dx_left = l_left / n_left
+    x_left = -half + (np.arange(n_left) + 0.5) * l_left / n_left
+    x_right = x0 + (np.arange(n_right) + 0.5) * l_right / max(n_right, 1)
+    m_left = rho_l * dx_left / factor(dx_left)
+    m = np.full(n, m_left)
+    u = np.full(n, p_l / ((gamma - 1.0) * rho_l))
+    v = np.full(n, v_l)
+    if n_right:
+        dx_right = l_right / n_right
+        m[n_left:] = rho_l * dx_left / factor(dx_right)
+        u[n_left:] = p_r / ((gamma - 1.0) * rho_r)
+        v[n_left:] = v_r
+        rho_lattice = rho_l * dx_left / dx_right
+        if warn and abs(rho_lattice - rho_r) > 1e-3 * rho_r:
+            warnings.warn(f"{name}: N_L={n_left} and N_R={n_right} particles give the right "
+                          f"lattice the density {rho_lattice:.6g}, not rho_R = {rho_r:.6g} "
+                          "(off by more than 1e-3)", stacklevel=3)
+    return np.concatenate([x_left, x_right]), v, u, m
+
+
+def _lattice_scene(name, n, L, eos, gamma, cs, factor):
+    """The scenes on the lattice of 14.1 (rho0 = 1): uniform (14.2), colliding_streams (14.3),
+    noh (14.10: the colliding streams of a cold gas, v0 = 1, u = 0) and blast_wave (14.11)."""
+    dx = L / n
+    x = (np.arange(n, dtype=float) + 0.5) * L / n - L / 2
+    m = np.full(n, dx) / factor(dx)
+    u = np.full(n, 1.0 / (gamma - 1.0))          # P = 1, rho = 1
+    v = np.zeros(n)
+    if name in ("colliding_streams", "noh"):
+        if name == "noh":
+            v0, u = 1.0, np.zeros(n)             # cold: P = 0, c = 0 exactly
+        else:
+            v0 = cs if eos == "isothermal" else math.sqrt(gamma)   # sqrt(gamma P/rho), P/rho = 1
+        v = np.where(x < 0.0, v0, np.where(x > 0.0, -v0, 0.0))
+    elif name == "blast_wave":
+        P = np.where(x < -0.4, 1000.0, np.where(x > 0.4, 100.0, 0.01))
+        u = P / ((gamma - 1.0) * 1.0)
+    return x, v, u, m
+
+
+def _shu_osher(n, L, gamma, factor):
+    """The shu_osher scene (14.9): equal masses at the x_i where the cumulative mass from -L/2
+    reaches (i + 1/2) M_total / N; the left state directly, the sinusoidal right one by Newton's
+    method. With a fixed h, b is that of the spacing M_total / N of density 1, the right state's
+    mean (as the sound wave's)."""
+    (rho_l, v_l, p_l), x0, half = SHU_OSHER_LEFT, SHU_OSHER_X0, L / 2
+    if not -half < x0:
+        raise InvalidParameterError(f"invalid width={L!r}: shu_osher needs x0 = {x0!r} inside "
+                                    "the box, a width above 8")
+    mass_x0 = rho_l * (x0 + half)
+    total = mass_x0 + (half - x0) - 0.04 * (math.cos(5.0 * half) - math.cos(5.0 * x0))
+    target = (np.arange(n, dtype=float) + 0.5) * total / n
+    left = target <= mass_x0
+    x = np.where(left, target / rho_l - half, x0 + (target - mass_x0))
+    tol = 1e-15 * L
+    active = np.flatnonzero(~left)
+    for _ in range(100):
+        if active.size == 0:
+            break
+        xa = x[active]
+        mass = mass_x0 + (xa - x0) - 0.04 * (np.cos(5.0 * xa) - math.cos(5.0 * x0))
+        step = (mass - target[active]) / (1.0 + 0.2 * np.sin(5.0 * xa))
+        x[active] = xa - step
+        active = active[~(np.abs(step) < tol)]
+    if active.size:
+        raise InvalidParameterError("shu_osher: the positions did not converge")
+    rho = np.where(left, rho_l, 1.0 + 0.2 * np.sin(5.0 * x))
+    P = np.where(left, p_l, 1.0)
+    v = np.where(left, v_l, 0.0)
+    u = P / ((gamma - 1.0) * rho)
+    dx = total / n
+    m = np.full(n, dx / factor(dx))
+    return x, v, u, m
 
 
 def _sound_wave(n, L, eos, gamma, cs, A, lattice_factor):
@@ -626,12 +785,47 @@ def count_inversions(p):
     return count
 
 
+@dataclass(frozen=True)
+class _Pairs:
+    """The ordered pairs (a, b) of one evaluation (13.3): a real, s the particle b is (or is the
+    image of), sign_b the sign b's velocity and acceleration carry, vr = v_ab r_ab,
+    Wa = W'_ab(h_a), mb = m_b."""
+
+    a: np.ndarray
+    s: np.ndarray
+    sign_b: np.ndarray
+    vr: np.ndarray
+    Wa: np.ndarray
+    mb: np.ndarray
+
+
 class _Failure(Exception):
     """Internal: a failed check, turned into a NumericalError with the right time."""
 
     def __init__(self, quantity, particle, value, what):
         super().__init__(what)
         self.quantity, self.particle, self.value, self.what = quantity, particle, value, what
+
+
+def _viscosity(viscosity, alpha_min, alpha_max):
+    """The checked (viscosity, alpha_min) of docs/physics.md 7.2: a name of VISCOSITIES and
+    0 <= alpha_min <= alpha_max. The upper bound binds only under a switch: `fixed` stores no
+    alpha_min, so a dissipation-free run (alpha = 0) keeps the default alpha_min."""
+    if viscosity not in VISCOSITIES:
+        raise InvalidParameterError(
+            f"invalid viscosity={viscosity!r}: must be one of {', '.join(VISCOSITIES)}")
+    try:
+        alpha_min = float(alpha_min)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(f"invalid alpha_min={alpha_min!r}: must be a real number") \
+            from None
+    if not (math.isfinite(alpha_min) and alpha_min >= 0.0):
+        raise InvalidParameterError(f"invalid alpha_min={alpha_min!r}: must be finite and >= 0")
+    if viscosity != "fixed" and not alpha_min <= alpha_max:
+        raise InvalidParameterError(
+            f"invalid alpha_min={alpha_min!r}: must be <= alpha = {alpha_max!r} (alpha_max) "
+            f"under viscosity={viscosity!r}")
+    return viscosity, alpha_min
 
 
 def _first_bad(ok):
@@ -664,7 +858,7 @@ class Engine:
     def __init__(self, x, v, u, m, width, *, eos="isothermal", gamma=5.0 / 3.0, cs=1.0,
                  integrator="rk2", kernel="cubic_spline", smoothing_length=None, timestep=None,
                  alpha=1.0, beta=2.0, alpha_u=1.0, eta=1.3, cfl=0.25, dt_min=1e-12,
-                 boundary="walls"):
+                 boundary="walls", viscosity="fixed", alpha_min=0.1):
         if boundary not in BOUNDARIES:
             raise InvalidParameterError(
                 f"unknown boundary {boundary!r} (known: {', '.join(BOUNDARIES)})")
@@ -681,7 +875,9 @@ class Engine:
         self.integrator = integrator
         self.width = float(width)
         self.gamma, self.cs = float(gamma), float(cs)
-        self.alpha, self.beta, self.alpha_u = float(alpha), float(beta), float(alpha_u)
+        self.alpha_max, self.beta, self.alpha_u = float(alpha), float(beta), float(alpha_u)
+        self.viscosity, self.alpha_min = _viscosity(viscosity, alpha_min, self.alpha_max)
+        self.switched = self.viscosity != "fixed"
         self.eta, self.cfl, self.dt_min = float(eta), float(cfl), float(dt_min)
         self.smoothing_length = None if smoothing_length is None else float(smoothing_length)
         eta_min = self.kernel.sigma * float(self.kernel.w(0.0))
@@ -712,6 +908,11 @@ class Engine:
         if np.any(self.x[1:] < self.x[:-1]):
             p = np.argsort(self.x, kind="stable")
             self.x, self.v, self.u, self.m = self.x[p], self.v[p], self.u[p], self.m[p]
+        # alpha: the state of a switch (7.2), starting at alpha_max; under `fixed` the parameter,
+        # never changed. target: cd10's max(alpha_loc, alpha_min) of the last evaluation (7.4).
+        self.alpha = np.full(self.n, self.alpha_max)
+        self.dalphadt = np.zeros(self.n)
+        self.alpha_target = np.full(self.n, self.alpha_max)
 
         self.t = 0.0
         self.steps = 0
@@ -842,16 +1043,20 @@ class Engine:
         try:
             if self.integrator == "euler":
                 stage_t = t0 + dt
-                self._advance(self.x, self.v, self.u, dt, (self.v, self.dvdt, self.dudt), ())
+                self._advance(self._y(), dt, self._f(), ())
             elif self.integrator == "leapfrog":
                 stage_t = t0 + dt
                 self._leapfrog(dt)
             else:
-                y0 = (self.x.copy(), self.v.copy(), self.u.copy())
+                y0 = tuple(a.copy() for a in self._y())
                 stage_t = t0 + 0.5 * dt
-                y0 = self._advance(*y0, 0.5 * dt, (self.v, self.dvdt, self.dudt), y0, positions=1)
+                y0 = self._advance(y0, 0.5 * dt, self._f(), y0, positions=1)
                 stage_t = t0 + dt
-                self._advance(*y0, dt, (self.v, self.dvdt, self.dudt), ())
+                self._advance(y0, dt, self._f(), ())
+            if self.viscosity == "cd10":
+                # CD10's instantaneous rise, the last thing a step does (7.4, 11.4): to the
+                # target of the evaluation just made, whose derivatives keep the alpha before it
+                self.alpha = self._clamp(np.maximum(self.alpha, self.alpha_target))
         except _Failure as f:
             self._roll_back(saved)
             raise self._error(f, t0, stage_t, dt) from None
@@ -865,13 +1070,28 @@ class Engine:
 
     # ---------------------------------------------------------------- internals: stepping
 
-    def _advance(self, x0, v0, u0, dt, f, carry, positions=0):
-        """y = y0 + dt f (f = (v, dv/dt, du/dt)); then wrap (the first `positions` arrays of
-        `carry` are positions, wrapped with x) and sort (moving `carry` along), recompute."""
-        fx, fv, fu = f
+    def _y(self):
+        """The state y = (x, v, u, alpha) (alpha changes only under a switch, 11.4)."""
+        return self.x, self.v, self.u, self.alpha
+
+    def _f(self):
+        """f(y) = (v, dv/dt, du/dt, d alpha/dt) of the last evaluation."""
+        return self.v, self.dvdt, self.dudt, self.dalphadt
+
+    def _clamp(self, alpha):
+        """alpha into [alpha_min, alpha_max] (7.2): min(max(alpha, alpha_min), alpha_max). A NaN
+        stays NaN, so that the check of the state (15.2) names it."""
+        return np.minimum(np.maximum(alpha, self.alpha_min), self.alpha_max)
+
+    def _advance(self, y0, dt, f, carry, positions=0):
+        """y = y0 + dt f (y = (x, v, u, alpha), f = _f()); alpha clamped (7.2); then wrap (the
+        first `positions` arrays of `carry` are positions, wrapped with x) and sort (moving
+        `carry` along), recompute."""
+        (x0, v0, u0, alpha0), (fx, fv, fu, falpha) = y0, f
         x = x0 + dt * fx
         v = v0 + dt * fv
         u = u0 + dt * fu if self.eos == "ideal" else u0.copy()
+        self.alpha = self._clamp(alpha0 + dt * falpha) if self.switched else alpha0.copy()
         self.x, self.v, self.u = x, v, u
         carry = self._wrap(carry, positions)
         self._check_y()
@@ -883,21 +1103,25 @@ class Engine:
         """One kick-drift-kick step (docs/physics.md section 11.3), with a_n = self.dvdt and
         (du/dt)_n = self.dudt evaluated at the end of the previous step. The operations are
         written in the order of the specification, so that they round as the C engine's do."""
-        ideal = self.eos == "ideal"
+        ideal, switched = self.eos == "ideal", self.switched
         half = 0.5 * dt                                   # dt/2 (exact: a power of 2)
-        a_n, dudt_n = self.dvdt, self.dudt
+        a_n, dudt_n, dalphadt_n = self.dvdt, self.dudt, self.dalphadt
         vstar = self.v + half * a_n                       # kick
         ustar = self.u + half * dudt_n if ideal else self.u.copy()
+        # alpha is kicked as u (11.4), each update clamped (7.2)
+        astar = self._clamp(self.alpha + half * dalphadt_n) if switched else self.alpha.copy()
         x = self.x + dt * vstar                           # drift
         vpred = vstar + half * a_n                        # predicted v (not v_n + dt a_n)
         upred = ustar + half * dudt_n if ideal else ustar.copy()
-        self.x, self.v, self.u = x, vpred, upred
-        vstar, ustar = self._wrap((vstar, ustar))         # v*, u* move with their particles
+        apred = self._clamp(astar + half * dalphadt_n) if switched else astar.copy()
+        self.x, self.v, self.u, self.alpha = x, vpred, upred, apred
+        vstar, ustar, astar = self._wrap((vstar, ustar, astar))   # move with their particles
         self._check_y()
-        vstar, ustar = self._sort((vstar, ustar))
+        vstar, ustar, astar = self._sort((vstar, ustar, astar))
         self._evaluate()                                  # a_{n+1}, (du/dt)_{n+1}
         self.v = vstar + half * self.dvdt                 # kick
         self.u = ustar + half * self.dudt if ideal else ustar
+        self.alpha = self._clamp(astar + half * self.dalphadt) if switched else astar
         self._check_y()                                   # the kick can make u < 0 (or inf)
 
     def _wrap(self, carry, positions=0):
@@ -923,8 +1147,8 @@ class Engine:
             a = np.roll(a, -nl)
             a[:n - nl] = np.roll(a[:n - nl], nr)
             return a
-        self.x, self.v, self.u, self.m, self.h = (reorder(a) for a in (self.x, self.v, self.u,
-                                                                       self.m, self.h))
+        self.x, self.v, self.u, self.m, self.h, self.alpha = (
+            reorder(a) for a in (self.x, self.v, self.u, self.m, self.h, self.alpha))
         return tuple(reorder(a) for a in carry)
 
     def _sort(self, carry):
@@ -935,11 +1159,13 @@ class Engine:
         p = np.argsort(x, kind="stable")
         self.order_changes += count_inversions(p)
         self.x, self.v, self.u, self.m, self.h = x[p], self.v[p], self.u[p], self.m[p], self.h[p]
+        self.alpha = self.alpha[p]
         return tuple(a[p] for a in carry)
 
     def _save(self):
         arrays = {k: getattr(self, k).copy() for k in
-                  ("x", "v", "u", "m", "rho", "h", "P", "omega", "c", "dvdt", "dudt")}
+                  ("x", "v", "u", "m", "rho", "h", "P", "omega", "c", "dvdt", "dudt",
+                   "alpha", "dalphadt", "alpha_target")}
         return arrays, self.t, self.steps, self.order_changes
 
     def _roll_back(self, saved):
@@ -973,7 +1199,10 @@ class Engine:
 
     def _check_y(self):
         half = self.width / 2
-        for name, arr in (("x", self.x), ("v", self.v), ("u", self.u)):
+        state = (("x", self.x), ("v", self.v), ("u", self.u))
+        if self.switched:           # alpha is state under a switch (15.2)
+            state += (("alpha", self.alpha),)
+        for name, arr in state:
             i = _first_bad(np.isfinite(arr))
             if i is not None:
                 raise _Failure(name, i, float(arr[i]), "non-finite value")
@@ -1175,16 +1404,55 @@ class Engine:
         rhobar = 0.5 * (self.rho[a] + self.rho[s])
         Wbar = 0.5 * (Wa + Wb)
         vsig = 0.5 * (self.c[a] + self.c[s]) - 0.5 * self.beta * vr
-        visc = np.where(approaching, mb * self.alpha * vsig * vr / rhobar * Wbar, 0.0)
+        # 7.2: alpha_ab = (alpha_a + alpha_b)/2, an image carrying its particle's alpha; under
+        # `fixed` every alpha is the parameter, and (alpha + alpha)/2 is alpha exactly
+        alpha_ab = 0.5 * (self.alpha[a] + self.alpha[s])
+        visc = np.where(approaching, mb * alpha_ab * vsig * vr / rhobar * Wbar, 0.0)
         self.dvdt = np.bincount(a, weights=dv + visc, minlength=n)
-
+        if self.eos != "ideal" and not self.switched:
+            self.dudt = np.zeros(n)
+            return
+        # sum_b m_b v_ab W'_ab(h_a): the pressure work (8.1) and the velocity divergence (7.2)
+        vsum = np.bincount(a, weights=mb * vab * Wa, minlength=n)
+        if self.switched:
+            self._switch(_Pairs(a, s, sign_b, vr, Wa, mb), vsum)
         if self.eos != "ideal":
             self.dudt = np.zeros(n)
             return
-        work = pterm * np.bincount(a, weights=mb * vab * Wa, minlength=n)
+        work = pterm * vsum
         heat = np.where(approaching,
-                        -mb * self.alpha * vsig * vr * vr / (2.0 * rhobar) * rhat * Wbar, 0.0)
+                        -mb * alpha_ab * vsig * vr * vr / (2.0 * rhobar) * rhat * Wbar, 0.0)
         du = self.u[a] - self.u[s]
         vsig_u = np.sqrt(np.abs(self.P[a] - self.P[s]) / rhobar)
         cond = mb * self.alpha_u * vsig_u * du / rhobar * rhat * Wbar
         self.dudt = work + np.bincount(a, weights=heat + cond, minlength=n)
+
+    def _switch(self, pairs, vsum):
+        """d alpha/dt of the switch (docs/physics.md 7.3, 7.4) and, under cd10, the target of
+        its rise, from this evaluation's pair set and accelerations."""
+        n, alpha, h, c = self.n, self.alpha, self.h, self.c
+        alpha_min, alpha_max = self.alpha_min, self.alpha_max
+        div_v = -vsum / (self.omega * self.rho)
+        if self.viscosity == "mm97":
+            # 7.3: -(alpha - alpha_min)/tau + max(-div v, 0)(alpha_max - alpha), 1/tau = l c/h
+            # (0 for c = 0: no decay)
+            self.dalphadt = (-(alpha - alpha_min) * (MM97_L * c / h)
+                             + np.maximum(-div_v, 0.0) * (alpha_max - alpha))
+            return
+        # cd10 (7.4): a second pass over the pairs with this evaluation's accelerations,
+        # an image's mirrored at a wall (its velocity's sign)
+        a, s, mb = pairs.a, pairs.s, pairs.mb
+        a_ab = self.dvdt[a] - pairs.sign_b * self.dvdt[s]
+        div_a = -np.bincount(a, weights=mb * a_ab * pairs.Wa, minlength=n) / (self.omega * self.rho)
+        A = np.maximum(-(div_a - div_v * div_v), 0.0)
+        vsig = c.copy()                                   # max(c_a, max_b [...])
+        np.maximum.at(vsig, a, 0.5 * (c[a] + c[s]) - np.minimum(0.0, pairs.vr))
+        H = self.kernel.support * h
+        H2A = H * H * A
+        with np.errstate(divide="ignore", invalid="ignore"):
+            alpha_loc = np.where(A > 0.0, alpha_max * H2A / (vsig * vsig + H2A), 0.0)
+        target = np.maximum(alpha_loc, alpha_min)
+        inv_tau = 2.0 * CD10_L * vsig / H                 # 0 for a cold gas at rest
+        self.dalphadt = np.where(alpha > target, (target - alpha) * inv_tau, 0.0)
+        self.alpha_target = target
+

@@ -115,8 +115,9 @@ def brute_force(e):
             dudt[a] += pa * e.m[j] * vab * Wa
             if vr < 0.0:
                 vsig = 0.5 * (c[a] + c[j]) - 0.5 * e.beta * vr
-                dvdt[a] += e.m[j] * e.alpha * vsig * vr / rbar * Wbar
-                dudt[a] -= e.m[j] * e.alpha * vsig * vr ** 2 / (2 * rbar) * rhat * Wbar
+                alpha = 0.5 * (e.alpha[a] + e.alpha[j])   # alpha_ab (docs/physics.md 7.2)
+                dvdt[a] += e.m[j] * alpha * vsig * vr / rbar * Wbar
+                dudt[a] -= e.m[j] * alpha * vsig * vr ** 2 / (2 * rbar) * rhat * Wbar
             vsu = math.sqrt(abs(P[a] - P[j]) / rbar)
             dudt[a] += e.m[j] * e.alpha_u * vsu * (e.u[a] - e.u[j]) / rbar * rhat * Wbar
     if e.eos != "ideal":
@@ -863,9 +864,12 @@ def test_energy_and_momentum_accessors():
 
 def test_boundary_tables():
     assert ref.BOUNDARIES == ("walls", "periodic")
-    assert ref.SCENES == ("uniform", "colliding_streams", "shock_tube", "sound_wave")
-    assert ref.SCENE_BOUNDARY == {"uniform": "walls", "colliding_streams": "walls",
-                                  "shock_tube": "walls", "sound_wave": "periodic"}
+    # the scenes of docs/physics.md 14.6's table, in its order; only sound_wave is periodic
+    assert ref.SCENES == ("uniform", "colliding_streams", "shock_tube", "sound_wave", "riemann",
+                          "toro1", "toro2", "toro3", "toro4", "toro5", "shu_osher",
+                          "blast_wave", "noh", "leblanc")
+    assert ref.SCENE_BOUNDARY == {s: "periodic" if s == "sound_wave" else "walls"
+                                  for s in ref.SCENES}
     x, v, u, m = ref.scene("uniform", 10, 1.0)
     with pytest.raises(InvalidParameterError, match="boundary"):
         ref.Engine(x, v, u, m, 1.0, boundary="open")
