@@ -1,7 +1,7 @@
 """The scenes of the numpy twin (sphpy.reference.scene) against docs/physics.md 14.6-14.12:
 the defaults table, the riemann construction (equal masses on two lattices, the N_L rule, the
 warning), the Toro tests, shu_osher, blast_wave, noh and leblanc. The twin alone; the C
-engine's scenes are compared with these in tests/test_cross_validation_switches.py.
+engine's scenes are compared with these in tests/test_cross_validation_scenes.py.
 """
 
 import math

@@ -1,0 +1,99 @@
+"""The C engine against its numpy twin on the scenes of docs/physics.md 14.7-14.12 (riemann,
+toro1-5, shu_osher, blast_wave, noh, leblanc) at small N, each with the width, equation of
+state and gamma of its row of 14.6: the initial state, one step of every integrator, a short
+run; the cold gas of noh (c = 0) and a strong shock under each switch; the riemann options.
+"""
+
+import warnings
+
+import numpy as np
+import pytest
+
+import sphpy
+from sphpy import reference
+from test_cross_validation import ONE_STEP, WHOLE_RUN, WHOLE_RUN_DERIVATIVES
+from test_cross_validation_switches import assert_agree
+
+# Until the C engine's scenes and switches are merged (branches `scenes`, `switches`).
+pytestmark = pytest.mark.skipif(
+    "riemann" not in sphpy.simulation.SCENES or not hasattr(sphpy.simulation, "VISCOSITIES"),
+    reason="the C engine has no new scenes or no switches yet")
+
+NEW_SCENES = ("riemann", "toro1", "toro2", "toro3", "toro4", "toro5", "shu_osher",
+              "blast_wave", "noh", "leblanc")
+INTEGRATORS = ("euler", "rk2", "leapfrog")
+
+
+def pair(scene, n=90, **kw):
+    d = reference.SCENE_DEFAULTS[scene]
+    kw = dict(dict(width=d["width"], eos=d["eos"], gamma=d["gamma"]), **kw)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")   # inexact N_L (14.7), euler's timestep factor
+        return tuple(sphpy.Simulation(scene, n=n, engine=e, **kw) for e in ("c", "python"))
+
+
+def test_both_engines_hold_the_same_scenes():
+    from sphpy._engine import registry
+    assert registry("scenes") == reference.SCENES
+    assert registry("viscosities") == reference.VISCOSITIES
+    assert all(sphpy.Simulation(s, n=18, width=reference.SCENE_DEFAULTS[s]["width"],
+                                engine="c").params["boundary"] == reference.SCENE_BOUNDARY[s]
+               for s in reference.SCENES)
+
+
+@pytest.mark.parametrize("scene", NEW_SCENES)
+@pytest.mark.parametrize("integrator", INTEGRATORS)
+def test_one_step(scene, integrator):
+    # N = 90 except shu_osher, whose box of 29.8 needs 600 for a few particles per wavelength
+    c, py = pair(scene, n=600 if scene == "shu_osher" else 90, integrator=integrator)
+    assert_agree(c, py, ONE_STEP, "t = 0")     # the scene's construction and the h solve
+    dt_c, dt_py = c.step(), py.step()
+    assert dt_c == pytest.approx(dt_py, rel=ONE_STEP, abs=0)
+    assert_agree(c, py, ONE_STEP, "one step")
+
+
+@pytest.mark.parametrize("scene", NEW_SCENES)
+def test_short_run(scene):
+    """A tenth of the scene's end time (3 to 60 steps)."""
+    c, py = pair(scene, n=600 if scene == "shu_osher" else 90)
+    t_end = reference.SCENE_DEFAULTS[scene]["end_time"] / 10
+    c.run(t_end)
+    py.run(t_end)
+    assert c.t == py.t == t_end
+    assert_agree(c, py, WHOLE_RUN, f"t = {t_end}", WHOLE_RUN_DERIVATIVES)
+    assert (c.steps, c.order_changes) == (py.steps, py.order_changes)
+
+
+@pytest.mark.parametrize("scene", ["noh", "toro3", "blast_wave"])
+@pytest.mark.parametrize("viscosity", ["mm97", "cd10"])
+def test_switches_on_hard_scenes(scene, viscosity):
+    """noh: c = 0, so 1/tau = 0 (mm97) and cd10's vsig = 0 between cold particles moving
+    together (7.3, 7.4); toro3 and blast_wave: pressure ratios of 1e5."""
+    c, py = pair(scene, viscosity=viscosity)
+    t_end = reference.SCENE_DEFAULTS[scene]["end_time"] / 10
+    c.run(t_end)
+    py.run(t_end)
+    assert_agree(c, py, WHOLE_RUN, f"t = {t_end}", WHOLE_RUN_DERIVATIVES)
+    assert (c.steps, c.order_changes) == (py.steps, py.order_changes)
+
+
+@pytest.mark.parametrize("states", [
+    dict(left=(2.0, 0.5, 3.0), right=(0.5, -1.0, 0.2), x0=0.13),
+    dict(left=(1.0, 0.0, 0.0), right=(3.0, 0.2, 1.0), x0=-0.4)])
+@pytest.mark.parametrize("h_mode", ["variable", "fixed"])
+def test_riemann_states(states, h_mode):
+    c, py = pair("riemann", n=91, smoothing_length=0.03 if h_mode == "fixed" else None, **states)
+    assert_agree(c, py, ONE_STEP, "t = 0")
+    c.run(0.02)
+    py.run(0.02)
+    assert_agree(c, py, WHOLE_RUN, "t = 0.02", WHOLE_RUN_DERIVATIVES)
+    assert (c.steps, c.order_changes) == (py.steps, py.order_changes)
+
+
+def test_riemann_with_sod_states_is_the_shock_tube_in_c():
+    kw = dict(n=99, eos="ideal", gamma=1.4, engine="c")
+    tube = sphpy.Simulation("shock_tube", **kw)
+    riemann = sphpy.Simulation("riemann", width=1.0, left=(1.0, 0.0, 1.0),
+                               right=(0.125, 0.0, 0.1), x0=0.0, **kw)
+    for f in ("x", "v", "u", "m", "rho", "h"):
+        np.testing.assert_array_equal(getattr(riemann, f), getattr(tube, f), err_msg=f)
