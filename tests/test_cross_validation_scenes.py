@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import sphpy
+import sphpy.simulation
 from sphpy import reference
 from test_cross_validation import ONE_STEP, WHOLE_RUN, WHOLE_RUN_DERIVATIVES
 from test_cross_validation_switches import assert_agree

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 import sphpy
+import sphpy.simulation
 from test_cross_validation import (ARRAY_T_END, ONE_STEP, STATES, WHOLE_RUN,
                                    WHOLE_RUN_DERIVATIVES, scales, seam_state)
 
