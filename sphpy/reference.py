@@ -669,8 +669,7 @@ def _lattice_scene(name, n, L, eos, gamma, cs, factor):
 def _shu_osher(n, L, gamma, factor):
     """The shu_osher scene (14.9): equal masses at the x_i where the cumulative mass from -L/2
     reaches (i + 1/2) M_total / N; the left state directly, the sinusoidal right one by Newton's
-    method. With a fixed h, b is that of the spacing M_total / N of density 1, the right state's
-    mean (as the sound wave's)."""
+    method. With a fixed h, b is that of the mean spacing L/N."""
     (rho_l, v_l, p_l), x0, half = SHU_OSHER_LEFT, SHU_OSHER_X0, L / 2
     if not -half < x0:
         raise InvalidParameterError(f"invalid width={L!r}: shu_osher needs x0 = {x0!r} inside "
@@ -696,8 +695,7 @@ def _shu_osher(n, L, gamma, factor):
     P = np.where(left, p_l, 1.0)
     v = np.where(left, v_l, 0.0)
     u = P / ((gamma - 1.0) * rho)
-    dx = total / n
-    m = np.full(n, dx / factor(dx))
+    m = np.full(n, total / n / factor(L / n))
     return x, v, u, m
 
 
