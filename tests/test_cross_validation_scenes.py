@@ -45,8 +45,10 @@ def test_both_engines_hold_the_same_scenes():
 @pytest.mark.parametrize("scene", NEW_SCENES)
 @pytest.mark.parametrize("integrator", INTEGRATORS)
 def test_one_step(scene, integrator):
-    # N = 90 except shu_osher, whose box of 29.8 needs 600 for a few particles per wavelength
-    c, py = pair(scene, n=600 if scene == "shu_osher" else 90, integrator=integrator)
+    # shu_osher's positions solve M(x) = target with M up to M_total ~ 60 (ulp 7e-15), so the
+    # engines' positions differ by ~1e-14 absolute: measured 4e-14 of dv/dt's scale at t = 0
+    # at N = 90 (3.9e-13 at N = 600, where dx is 7 times smaller); the other scenes 1e-14
+    c, py = pair(scene, integrator=integrator)
     assert_agree(c, py, ONE_STEP, "t = 0")     # the scene's construction and the h solve
     dt_c, dt_py = c.step(), py.step()
     assert dt_c == pytest.approx(dt_py, rel=ONE_STEP, abs=0)
@@ -56,7 +58,7 @@ def test_one_step(scene, integrator):
 @pytest.mark.parametrize("scene", NEW_SCENES)
 def test_short_run(scene):
     """A tenth of the scene's end time (3 to 60 steps)."""
-    c, py = pair(scene, n=600 if scene == "shu_osher" else 90)
+    c, py = pair(scene)
     t_end = reference.SCENE_DEFAULTS[scene]["end_time"] / 10
     c.run(t_end)
     py.run(t_end)

@@ -14,7 +14,7 @@ import pytest
 import sphpy
 import sphpy.simulation
 from test_cross_validation import (ARRAY_T_END, ONE_STEP, STATES, WHOLE_RUN,
-                                   WHOLE_RUN_DERIVATIVES, scales, seam_state)
+                                   WHOLE_RUN_DERIVATIVES, seam_state)
 
 # Until the C engine's switches are merged (branch `switches`), Simulation takes no viscosity.
 pytestmark = pytest.mark.skipif(not hasattr(sphpy.simulation, "VISCOSITIES"),
@@ -27,17 +27,21 @@ DERIVATIVES = ("dvdt", "dudt", "dalphadt")
 
 
 def switch_scales(ref):
-    """scales() of tests/test_cross_validation.py, and alpha against alpha_max, d alpha/dt
-    against its natural unit alpha_max c/h (the rate at which mm97 would decay alpha_max in
-    one tau with l = 1: a bound on every term of 7.3 and 7.4 where alpha is O(alpha_max))."""
-    s = scales(ref)
-    c2 = float(np.max(ref.P / ref.rho)) * (ref.params["gamma"] if ref.params["eos"] == "ideal"
-                                          else 1.0)
-    alpha_max = ref.params["alpha"]
-    s["alpha"] = alpha_max
-    s["dalphadt"] = max(float(np.max(np.abs(ref.dalphadt))),
-                        alpha_max * np.sqrt(c2) / float(np.max(ref.h)))
-    return s
+    """The scale of each field of the reference state `ref`, as scales() of
+    tests/test_cross_validation.py (max |field| with floors in the state's natural units: c for
+    v, c^2 for u, c^2/h for dv/dt, c^3/h for du/dt), with two additions: a cold gas (noh, P = 0,
+    c = 0) has the unit of its flow instead, w = max(c, max |v|), and P the floor rho w^2 of its
+    ram pressure (0 for gas at rest); alpha is measured against alpha_max and d alpha/dt against
+    alpha_max w/h (the decay rate of 7.3 with l = 1, a bound on every term of 7.3 and 7.4)."""
+    c2 = float(np.max(ref.P / ref.rho))
+    if ref.params["eos"] == "ideal":
+        c2 *= ref.params["gamma"]
+    vmax = float(np.max(np.abs(ref.v)))
+    w2 = max(c2, vmax * vmax)
+    w, h, alpha_max = np.sqrt(w2), float(np.max(ref.h)), ref.params["alpha"]
+    floor = dict(v=w, u=w2, P=float(np.max(ref.rho)) * vmax * vmax, dvdt=w2 / h,
+                 dudt=w * w2 / h, alpha=alpha_max, dalphadt=alpha_max * w / h)
+    return {f: max(float(np.max(np.abs(getattr(ref, f)))), floor.get(f, 0.0)) for f in FIELDS}
 
 
 def switch_errors(c, ref):
