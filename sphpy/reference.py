@@ -564,7 +564,10 @@ def scene(name, n, width, eos="isothermal", gamma=5.0 / 3.0, cs=1.0, *, kernel="
                                  SOD[1] if right is None else right, 0.0 if x0 is None else x0)
     else:
         states = RIEMANN_STATES[name](gamma)
-    return _two_lattices(name, n, L, *states, gamma, factor)
+    x, v, u, m = _two_lattices(name, n, L, *states, gamma, factor)
+    if name == "leblanc":      # its states are given by u (14.12): exactly 0.1 and 1e-7
+        u = np.where(x < states[2], LEBLANC_U[0], LEBLANC_U[1])
+    return x, v, u, m
 
 
 #: Sod's states (rho, v, P), left and right (14.4, 14.7; Toro's test 1).
@@ -577,9 +580,10 @@ RIEMANN_STATES = {
     "toro3": lambda gamma: ((1.0, 0.0, 1000.0), (1.0, 0.0, 0.01), 0.0),
     "toro4": lambda gamma: ((1.0, 0.0, 0.01), (1.0, 0.0, 100.0), 0.0),
     "toro5": lambda gamma: ((5.99924, 19.5975, 460.894), (5.99242, -6.19633, 46.0950), 0.0),
-    "leblanc": lambda gamma: ((1.0, 0.0, (gamma - 1.0) * 1e-1),
-                              (1e-3, 0.0, (gamma - 1.0) * 1e-10), -1.5),
+    "leblanc": lambda gamma: ((1.0, 0.0, (gamma - 1.0) * 1.0 * LEBLANC_U[0]),
+                              (1e-3, 0.0, (gamma - 1.0) * 1e-3 * LEBLANC_U[1]), -1.5),
 }
+LEBLANC_U = (0.1, 1e-7)       # u left and right; P = (gamma - 1) rho u
 
 #: Shu & Osher's (1989) post-shock state (rho, v, P) left of x0 = -4 (14.9).
 SHU_OSHER_LEFT = (3.857143, 2.629369, 10.33333)
@@ -998,8 +1002,9 @@ class Engine:
 
     def timestep_criterion(self):
         """(dt, particle): the adaptive criterion at the current state and the limiting particle."""
-        with np.errstate(divide="ignore", invalid="ignore"):
-            force = np.sqrt(self.h / np.abs(self.dvdt))       # zero acceleration -> inf
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            # zero acceleration -> inf; so does a tiny one (a cold gas's, 14.10) overflowing
+            force = np.sqrt(self.h / np.abs(self.dvdt))
             courant = np.divide(self.h, self.c, out=np.full(self.n, np.inf), where=self.c > 0)
             both = np.minimum(force, courant)
         i = int(np.argmin(both))

@@ -209,12 +209,12 @@ def test_leblanc():
     x, v, u, m = quiet_scene("leblanc", 1000, 9.0, eos="ideal", gamma=g)
     riemann = quiet_scene("riemann", 1000, 9.0, eos="ideal", gamma=g, left=(1.0, 0.0, (g - 1) * 0.1),
                           right=(1e-3, 0.0, (g - 1) * 1e-10), x0=-1.5)
-    for a, b in zip((x, v, u, m), riemann):
+    for a, b in zip((x, v, m), riemann[:1] + riemann[1:2] + riemann[3:]):
         np.testing.assert_array_equal(a, b)
+    np.testing.assert_allclose(u, riemann[2], rtol=1e-15)            # u = P/((g-1) rho) there
     n_right = np.count_nonzero(x > -1.5)
     assert n_right == 1000 - math.floor(1000 * 3 / (3 + 1e-3 * 6) + 0.5) == 2   # about N/500
-    np.testing.assert_allclose(u[x < -1.5], 0.1, rtol=1e-15)       # u = P/((g-1) rho)
-    np.testing.assert_allclose(u[x > -1.5], 1e-7, rtol=1e-15)
+    assert np.all(u[x < -1.5] == 0.1) and np.all(u[x > -1.5] == 1e-7)  # given by u (14.12)
 
 
 # ------------------------------------------------------------------ shu_osher (14.9)
