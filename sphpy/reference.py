@@ -644,8 +644,8 @@ def _two_lattices(name, n, L, left, right, x0, gamma, factor, n_left=None):
         v[n_left:] = v_r
         rho_lattice = rho_l * dx_left / dx_right
         if warn and abs(rho_lattice - rho_r) > 1e-3 * rho_r:
-            warnings.warn(f"{name}: N_L={n_left} and N_R={n_right} particles give the right "
-                          f"lattice the density {rho_lattice:.6g}, not rho_R = {rho_r:.6g} "
+            warnings.warn(f"{name}: N_L={n_left} and N_R={n_right} particles make the right "
+                          f"lattice's density {rho_lattice:.6g}, not rho_R = {rho_r:.6g} "
                           "(off by more than 1e-3)", stacklevel=3)
     return np.concatenate([x_left, x_right]), v, u, m
 

@@ -157,8 +157,8 @@ def test_riemann_warning():
         ref.scene("riemann", 90, 1.0)
         ref.scene("toro2", 90, 1.4)                                # 45 | 45
     # N = 91: N_L = 81, N_R = 10: 0.12346 instead of 0.125, 1.2% off
-    with pytest.warns(UserWarning, match=r"^riemann: N_L=81 and N_R=10 particles give the right "
-                      r"lattice the density 0\.123457, not rho_R = 0\.125 \(off by more than "
+    with pytest.warns(UserWarning, match=r"^riemann: N_L=81 and N_R=10 particles make the right "
+                      r"lattice's density 0\.123457, not rho_R = 0\.125 \(off by more than "
                       r"1e-3\)$"):
         ref.scene("riemann", 91, 1.0)
     with pytest.warns(UserWarning, match=r"^toro2: N_L=46 and N_R=45 .*\(off by more than 1e-3\)$"):
