@@ -50,8 +50,22 @@ formulas written out are the specification.
                 - sum_b m_b alpha v_sig (v_ab rhat_ab)^2/(2 rhobar) rhat_ab Wbar'_ab   (approaching)
                 + sum_b m_b alpha_u v_sig_u (u_a - u_b)/rhobar rhat_ab Wbar'_ab        (every pair)
       v_sig_u = sqrt(|P_a - P_b|/rhobar).   Isothermal: du/dt = 0 exactly, u carried unchanged.
+* Viscosity switches (sections 7.2-7.4, 11.4): `viscosity` "fixed" (one alpha), "mm97" (J. P.
+  Morris & J. J. Monaghan, J. Comput. Phys. 136 (1997) 41, with the source of S. Rosswog et al.,
+  A&A 360 (2000) 171) or "cd10" (L. Cullen & W. Dehnen, MNRAS 408 (2010) 669, eqs. 13-16 in 1D).
+  Under a switch alpha_a is state in [alpha_min, alpha_max], the pairs use
+  alpha_ab = (alpha_a + alpha_b)/2, and with (div v)_a = -(1/(Omega_a rho_a)) sum_b m_b v_ab W'_ab(h_a):
+      mm97: d alpha/dt = -(alpha - alpha_min) 0.1 c/h + max(-div v, 0)(alpha_max - alpha);
+      cd10: A = max(-(div a - (div v)^2), 0) (div a as div v with the accelerations),
+            vsig_a = max(c_a, max_b [(c_a + c_b)/2 - min(0, v_ab rhat_ab)]), H = R h,
+            target = max(alpha_max H^2 A/(vsig^2 + H^2 A), alpha_min),
+            d alpha/dt = (target - alpha) 0.1 vsig/H where alpha > target, else 0,
+            and alpha raised to the target at the end of every step.
+  Every update of alpha is clamped into [alpha_min, alpha_max].
 * Scenes and masses (sections 14, 18, 18.1): the lattice x_i = (i + 1/2) dx - L/2 (two
-  lattices for the shock tube) with m = rho0 dx / (1 + b). mass = "lattice" (the default):
+  lattices for the shock tube and every Riemann problem: riemann, toro1-5 of E. F. Toro's table
+  4.1, leblanc) with m = rho0 dx / (1 + b); shu_osher and sound_wave place equal masses by the
+  cumulative mass; blast_wave and noh are lattices (SCENE_DEFAULTS: each scene's row of 14.6). mass = "lattice" (the default):
   1 + b = lattice_sum(kernel, s) = (sigma/s) sum_k w(|k|/s) over all integers k, the kernel
   sum of the infinite lattice at h = s dx in units of m/dx; for a variable h,
   s = lattice_ratio(kernel, eta), the root of s (1 + b(s)) = eta (the lattice fixed point of
