@@ -657,10 +657,12 @@ def _two_lattices(name, n, L, left, right, x0, gamma, factor, n_left=None):
         u[n_left:] = p_r / ((gamma - 1.0) * rho_r)
         v[n_left:] = v_r
         rho_lattice = rho_l * dx_left / dx_right
-        if warn and abs(rho_lattice - rho_r) > 1e-3 * rho_r:
-            warnings.warn(f"{name}: N_L={n_left} and N_R={n_right} particles make the right "
-                          f"lattice's density {rho_lattice:.6g}, not rho_R = {rho_r:.6g} "
-                          "(off by more than 1e-3)", stacklevel=3)
+        off = abs(rho_lattice / rho_r - 1.0)
+        if warn and off > 1e-3:
+            # The C engine's text (csrc/sph_scenes_riemann.c), word for word.
+            warnings.warn(f"the right lattice's density {rho_lattice:.6g} differs from rho_R "
+                          f"= {rho_r:.6g} by a relative {off:.3g} (N_L = {n_left}, N_R = "
+                          f"{n_right}, rounded): more particles bring it closer", stacklevel=3)
     return np.concatenate([x_left, x_right]), v, u, m
 
 

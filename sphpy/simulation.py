@@ -41,14 +41,6 @@ MASS_RULES = _names("mass_rules", reference.MASS_RULES)
 BOUNDARIES = _names("boundaries", reference.BOUNDARIES)
 ENGINES = ("c", "python")
 
-# TEMPORARY, to remove at the merge with the twin's scenes (which defines
-# reference.SCENE_DEFAULTS): without it, the report's scenes' defaults.
-_TWIN_DEFAULTS = getattr(reference, "SCENE_DEFAULTS", None) or {
-    name: dict(width=1.0, boundary=boundary, eos="isothermal", gamma=5 / 3, end_time=1.0,
-               window=None)
-    for name, boundary in reference.SCENE_BOUNDARY.items()}
-
-
 def scene_defaults(name: str) -> dict:
     """What scene `name` declares (docs/physics.md 14.6), used for whatever a
     `Simulation` or `Simulation.run` is not given: a dict of ``width``,
@@ -60,7 +52,7 @@ def scene_defaults(name: str) -> dict:
     try:
         from ._engine import scene_defaults as c_defaults
     except ImportError:
-        return dict(_TWIN_DEFAULTS[name])
+        return dict(reference.SCENE_DEFAULTS[name])
     return c_defaults(name)
 
 

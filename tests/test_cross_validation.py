@@ -236,10 +236,6 @@ def test_binary_and_both_engines_write_the_same_tsv(run_binary, tmp_path):
 KERNELS = ("cubic_spline", "quartic", "quintic", "wendland_c2", "wendland_c4", "wendland_c6")
 
 
-# TEMPORARY, to remove at the merge with the twin's scenes (docs/physics.md
-# 14.6-14.12): until then the C engine has scenes the twin does not.
-@pytest.mark.xfail(not set(sphpy.simulation.SCENES) <= set(sphpy.reference.SCENES),
-                   reason="the twin's new scenes are on another branch", strict=True)
 def test_both_engines_hold_the_same_names():
     """The C registries (the one list the binary and Simulation take their
     names from) and the twin's own tables, written from docs/physics.md."""

@@ -100,3 +100,16 @@ def test_riemann_with_sod_states_is_the_shock_tube_in_c():
                                right=(0.125, 0.0, 0.1), x0=0.0, **kw)
     for f in ("x", "v", "u", "m", "rho", "h"):
         np.testing.assert_array_equal(getattr(riemann, f), getattr(tube, f), err_msg=f)
+
+
+@pytest.mark.parametrize("scene,n", [("riemann", 91), ("toro2", 91), ("leblanc", 18)])
+def test_the_riemann_warning_is_the_same_text_in_both_engines(scene, n):
+    """docs/physics.md 14.7: both engines warn, in the same words, when the
+    rounding of N_L leaves the right lattice's density off rho_R."""
+    texts = {}
+    for engine in ("c", "python"):
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            sphpy.Simulation(scene, n=n, engine=engine)
+        texts[engine] = [str(w.message) for w in caught if "right lattice" in str(w.message)]
+    assert len(texts["c"]) == 1 and texts["c"] == texts["python"]

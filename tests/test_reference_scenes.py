@@ -157,15 +157,15 @@ def test_riemann_warning():
         ref.scene("riemann", 90, 1.0)
         ref.scene("toro2", 90, 1.4)                                # 45 | 45
     # N = 91: N_L = 81, N_R = 10: 0.12346 instead of 0.125, 1.2% off
-    with pytest.warns(UserWarning, match=r"^riemann: N_L=81 and N_R=10 particles make the right "
-                      r"lattice's density 0\.123457, not rho_R = 0\.125 \(off by more than "
-                      r"1e-3\)$"):
+    with pytest.warns(UserWarning, match=r"^the right lattice's density 0\.123457 differs from "
+                      r"rho_R = 0\.125 by a relative 0\.0123 \(N_L = 81, N_R = 10, rounded\): "
+                      r"more particles bring it closer$"):
         ref.scene("riemann", 91, 1.0)
-    with pytest.warns(UserWarning, match=r"^toro2: N_L=46 and N_R=45 .*\(off by more than 1e-3\)$"):
+    with pytest.warns(UserWarning, match=r"\(N_L = 46, N_R = 45, rounded\)"):
         ref.scene("toro2", 91, 1.4)
     # the bound: N = 1001 puts 501 | 500 on equal densities, 2.0e-3 off; N = 2001, 1001 | 1000,
     # 0.999e-3 off, not more
-    with pytest.warns(UserWarning, match="off by more than 1e-3"):
+    with pytest.warns(UserWarning, match="by a relative 0.002 "):
         ref.scene("toro3", 1001, 1.0)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
