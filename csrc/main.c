@@ -32,7 +32,7 @@ static const char *names(sph_registry r, const char *sep, char *buf,
 }
 
 static void print_usage(void) {
-  char k[256], m[128], i[256], e[128], r[64];
+  char k[256], m[128], i[256], e[128], r[64], v[64];
   printf(
       "usage: SPH -f FILE [options]\n"
       "  -f FILE   output file (required); energy log beside it as FILE.ev\n"
@@ -71,13 +71,18 @@ static void print_usage(void) {
       "(1.3)\n"
       "  --cfl C      timestep factor (0.25)     --amplitude A  of the sound "
       "wave (1e-4)\n"
+      "  --viscosity V  how alpha is set: %s (fixed: --alpha\n"
+      "               everywhere; a switch: each particle's alpha in "
+      "[--alpha-min, --alpha])\n"
+      "  --alpha-min A  a switch's smallest alpha (0.1)\n"
       "exit status: 0 done, 1 not enough memory, 2 bad input, 3 numerical "
       "failure, 130 interrupted\n",
       names(SPH_REGISTRY_INTEGRATORS, " | ", r, sizeof r),
       names(SPH_REGISTRY_SCENES, " | ", i, sizeof i),
       names(SPH_REGISTRY_EOSES, " | ", e, sizeof e),
       names(SPH_REGISTRY_KERNELS, " | ", k, sizeof k),
-      names(SPH_REGISTRY_MASS_RULES, " | ", m, sizeof m));
+      names(SPH_REGISTRY_MASS_RULES, " | ", m, sizeof m),
+      names(SPH_REGISTRY_VISCOSITIES, " | ", v, sizeof v));
 }
 
 static volatile sig_atomic_t interrupted = 0;
@@ -149,7 +154,8 @@ static int parse_name(const char *opt, const char *arg, char *dest,
 }
 
 enum { OPT_GAMMA = 256, OPT_ALPHA, OPT_BETA, OPT_ALPHA_U, OPT_ETA, OPT_CFL,
-       OPT_CS, OPT_MASS, OPT_AMPLITUDE, OPT_RESTART, OPT_HELP };
+       OPT_CS, OPT_MASS, OPT_AMPLITUDE, OPT_VISCOSITY, OPT_ALPHA_MIN,
+       OPT_RESTART, OPT_HELP };
 
 typedef struct {
   sph_params par;
@@ -169,6 +175,8 @@ static const struct option long_options[] = {
     {"cs", required_argument, NULL, OPT_CS},
     {"mass", required_argument, NULL, OPT_MASS},
     {"amplitude", required_argument, NULL, OPT_AMPLITUDE},
+    {"viscosity", required_argument, NULL, OPT_VISCOSITY},
+    {"alpha-min", required_argument, NULL, OPT_ALPHA_MIN},
     {"restart", required_argument, NULL, OPT_RESTART},
     {"help", no_argument, NULL, OPT_HELP},
     {NULL, 0, NULL, 0}};
@@ -242,6 +250,10 @@ static int parse(int argc, char **argv, options *o) {
       case OPT_CFL: err = parse_double(name, optarg, &p->cfl); break;
       case OPT_CS: err = parse_double(name, optarg, &p->cs); break;
       case OPT_AMPLITUDE: err = parse_double(name, optarg, &p->amplitude); break;
+      case OPT_VISCOSITY:
+        err = parse_name(name, optarg, p->viscosity, SPH_REGISTRY_VISCOSITIES);
+        break;
+      case OPT_ALPHA_MIN: err = parse_double(name, optarg, &p->alpha_min); break;
     }
     if (err) return err;
   }
@@ -427,6 +439,8 @@ static void apply_given(sph_params *par, const options *o) {
   if (seen[OPT_ETA]) par->eta = given->eta;
   if (seen[OPT_CFL]) par->cfl = given->cfl;
   if (seen[OPT_CS]) par->cs = given->cs;
+  if (seen[OPT_VISCOSITY]) strcpy(par->viscosity, given->viscosity);
+  if (seen[OPT_ALPHA_MIN]) par->alpha_min = given->alpha_min;
 }
 
 /* The simulation continued from the last complete dump of o->restart, and
@@ -466,8 +480,8 @@ static int restart(options *o, sph_sim **sim, double *t_end,
     code = 2;
   }
   if (!code) {
-    status = sph_sim_alloc_restart(sim, &par, d.x, d.v, d.u, d.m, d.h, d.t,
-                                   &err);
+    status = sph_sim_alloc_restart(sim, &par, d.x, d.v, d.u, d.m, d.h,
+                                   d.alpha, d.t, &err);
     if (status) {
       fprintf(stderr, "SPH: cannot restart from '%s' (t = %s): %s\n",
               o->restart, t, err.message);

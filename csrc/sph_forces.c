@@ -12,7 +12,9 @@
  *       + sum_b m_b alpha_u vsig_u (u_a - u_b) / rho_ab r_ab Wbar'_ab
  *   viscosity (eqs. 101-103) only for approaching pairs (v_ab r_ab < 0), with
  *   vsig = (c_a + c_b)/2 - beta/2 v_ab r_ab; conductivity (eq. 104) on every
- *   pair with vsig_u = sqrt(|P_a - P_b| / rho_ab);
+ *   pair with vsig_u = sqrt(|P_a - P_b| / rho_ab); under a viscosity switch
+ *   (docs/physics.md 7.2) alpha is alpha_ab = (alpha_a + alpha_b)/2 and
+ *   (div v)_a = -(1/(Omega_a rho_a)) sum_b m_b v_ab W'_ab(h_a) is kept;
  * and, as the integrators' guess for the next h solve (h ~ 1/rho in 1D),
  *   dh_a/dt = -(h_a / rho_a) drho_a/dt,
  *   drho_a/dt = (1/Omega_a) sum_b m_b v_ab W'_ab(h_a)   (eq. 31).
@@ -34,6 +36,14 @@
  * whatever the number of threads, so the result does not depend on it.  A
  * longer walk (h over about 200 spacings) is found after the fact and that
  * evaluation redone on one thread, in the same order.
+ *
+ * cd10 (Cullen & Dehnen 2010, docs/physics.md 7.4) makes a second pass over
+ * the same pairs with the same walks, once the accelerations are known:
+ *   sum_b m_b a_ab W'_ab(h_a)   (for div a)   and   max_b vsig_ab,
+ *   vsig_ab = (c_a + c_b)/2 - min(0, v_ab r_ab).
+ * Each walk is compiled once per kernel and per pass (SPH_KERNEL_SPECIALISE
+ * with a constant pass), so the pass `fixed` runs the code it ran before
+ * the switches existed.
  */
 #include "sph_forces.h"
 
@@ -45,24 +55,35 @@
 /* The fields of one particle that its pairs need. */
 typedef struct {
   double x, v, u, m, P, rho, c, prho2, inv_h;
+  double alpha, dv; /* only in the passes that use them */
 } particle;
 
-/* The arrays and constants of one evaluation.  The pair sums go to acc
- * (dv/dt), div (sum_b m_b v_ab W'_ab(h_a)) and heat (the viscous and
- * conductive parts of du/dt), which are the arrays dvdt, dhdt and dudt. */
+/* The passes over the pair set: the forces with one alpha (`fixed`) or with
+ * each particle's (a switch), and cd10's second pass. */
+typedef enum { PASS_FIXED, PASS_SWITCHED, PASS_CD10 } pass;
+
+/* The arrays and constants of one evaluation.  The force passes' sums go
+ * to acc (dv/dt), div (sum_b m_b v_ab W'_ab(h_a)) and heat (the viscous and
+ * conductive parts of du/dt), which are the arrays dvdt, dhdt and dudt;
+ * cd10's pass sums sum_b m_b a_ab W'_ab(h_a) in acc (the array target) and
+ * the largest vsig_ab in heat (the array vsig), and has no div. */
 typedef struct {
   const sph_kernel_type *K;
+  pass pass;
   sph_boundary_id boundary;
   size_t n;
   int energy;
   double width, support, alpha, beta, alpha_u;
   const double *x, *v, *u, *m, *h, *inv_h, *P, *rho, *c, *prho2;
+  const double *alphas, *dv; /* per particle alpha; dv/dt (cd10's pass) */
   double *acc, *div, *heat;
 } context;
 
-SPH_INLINE particle load(const context *C, size_t j) {
-  const particle b = {C->x[j],   C->v[j], C->u[j],     C->m[j],    C->P[j],
-                      C->rho[j], C->c[j], C->prho2[j], C->inv_h[j]};
+SPH_INLINE particle load(const context *C, size_t j, pass P) {
+  particle b = {C->x[j],   C->v[j], C->u[j],     C->m[j],     C->P[j],
+                C->rho[j], C->c[j], C->prho2[j], C->inv_h[j], 0.0, 0.0};
+  if (P == PASS_SWITCHED) b.alpha = C->alphas[j];
+  if (P == PASS_CD10) b.dv = C->dv[j];
   return b;
 }
 
@@ -79,7 +100,7 @@ typedef struct {
 } pair_terms;
 
 SPH_INLINE pair_terms terms(const context *C, const particle *A,
-                            const particle *B, double dx) {
+                            const particle *B, double dx, pass P) {
   pair_terms t;
   const double r = fabs(dx), rhat = copysign(1.0, dx);
   t.dWa = rhat * gradient(C->K, r, A->inv_h);
@@ -91,35 +112,70 @@ SPH_INLINE pair_terms terms(const context *C, const particle *A,
   /* Viscosity only for approaching pairs: the approach speed, or 0. */
   const double vapp = vdotr < 0.0 ? vdotr : 0.0;
   const double vsig = 0.5 * (A->c + B->c) - 0.5 * C->beta * vapp;
-  const double visc = C->alpha * vsig * vapp * inv_rhobar * dWbar;
+  const double alpha =
+      P == PASS_SWITCHED ? 0.5 * (A->alpha + B->alpha) : C->alpha;
+  const double visc = alpha * vsig * vapp * inv_rhobar * dWbar;
   t.force = visc - (A->prho2 * t.dWa + B->prho2 * t.dWb);
   if (C->energy) {
     const double vsig_u = sqrt(fabs(A->P - B->P) * inv_rhobar);
     const double flux = rhat * dWbar * inv_rhobar;
     t.cond = C->alpha_u * vsig_u * (A->u - B->u) * flux;
-    t.visc_heat = 0.5 * C->alpha * vsig * vapp * vapp * flux;
+    t.visc_heat = 0.5 * alpha * vsig * vapp * vapp * flux;
   } else {
     t.cond = t.visc_heat = 0.0;
   }
   return t;
 }
 
-/* The sums of one particle, kept in registers during its walks. */
+/* cd10's pair (A, B) seen from A: a_ab, both kernel gradients and
+ * vsig_ab = (c_a + c_b)/2 - min(0, v_ab r_ab). */
+typedef struct {
+  double aab, dWa, dWb, vsig;
+} cd10_terms;
+
+SPH_INLINE cd10_terms cd10_pair(const context *C, const particle *A,
+                                const particle *B, double dx) {
+  cd10_terms t;
+  const double r = fabs(dx), rhat = copysign(1.0, dx);
+  const double vdotr = (A->v - B->v) * rhat;
+  t.dWa = rhat * gradient(C->K, r, A->inv_h);
+  t.dWb = rhat * gradient(C->K, r, B->inv_h);
+  t.aab = A->dv - B->dv;
+  t.vsig = 0.5 * (A->c + B->c) - (vdotr < 0.0 ? vdotr : 0.0);
+  return t;
+}
+
+SPH_INLINE double larger(double a, double b) { return b > a ? b : a; }
+
+/* The sums of one particle, kept in registers during its walks (cd10's
+ * pass: acc and heat as in context, div unused). */
 typedef struct {
   double acc, div, heat;
 } sums;
 
-static void add_sums(const context *C, size_t a, const sums *s) {
+SPH_INLINE void add_sums(const context *C, size_t a, const sums *s, pass P) {
   C->acc[a] += s->acc;
+  if (P == PASS_CD10) {
+    C->heat[a] = larger(C->heat[a], s->heat);
+    return;
+  }
   C->div[a] += s->div;
   C->heat[a] += s->heat;
 }
 
 /* Pair (A, B) with B the real particle k: both gain their terms. */
 SPH_INLINE void visit_pair(const context *C, const particle *A, sums *s,
-                           size_t k) {
-  const particle B = load(C, k);
-  const pair_terms t = terms(C, A, &B, A->x - B.x);
+                           size_t k, pass P) {
+  const particle B = load(C, k, P);
+  if (P == PASS_CD10) {
+    const cd10_terms t = cd10_pair(C, A, &B, A->x - B.x);
+    s->acc += B.m * t.aab * t.dWa;
+    s->heat = larger(s->heat, t.vsig);
+    C->acc[k] += A->m * t.aab * t.dWb;
+    C->heat[k] = larger(C->heat[k], t.vsig);
+    return;
+  }
+  const pair_terms t = terms(C, A, &B, A->x - B.x, P);
   s->acc += B.m * t.force;
   s->div += B.m * t.vab * t.dWa;
   s->heat += B.m * (t.cond - t.visc_heat);
@@ -132,7 +188,7 @@ SPH_INLINE void visit_pair(const context *C, const particle *A, sums *s,
  * longest (in particles). */
 SPH_INLINE size_t visit_chunk_as(const context *shared,
                                  const sph_kernel_type *K, size_t begin,
-                                 size_t end) {
+                                 size_t end, pass P) {
   /* A copy of the context that no store into the arrays can change, so the
    * constants stay in registers (measured: 10% fewer instructions). */
   context local = *shared;
@@ -141,27 +197,44 @@ SPH_INLINE size_t visit_chunk_as(const context *shared,
   const double *x = C->x, *h = C->h, support = C->support;
   size_t longest = 0;
   for (size_t i = begin; i < end; i++) {
-    const particle A = load(C, i);
+    const particle A = load(C, i, P);
     const double reach = support * h[i];
     sums s = {0.0, 0.0, 0.0};
     size_t b;
     for (b = i + 1; b < C->n && x[b] - A.x < reach; b++)
-      visit_pair(C, &A, &s, b);
+      visit_pair(C, &A, &s, b, P);
     if (b - 1 - i > longest) longest = b - 1 - i;
     /* Leftwards only the pairs that the left member's walk left out. */
     for (b = i; b > 0 && A.x - x[b - 1] < reach; b--)
-      if (!(A.x - x[b - 1] < support * h[b - 1])) visit_pair(C, &A, &s, b - 1);
+      if (!(A.x - x[b - 1] < support * h[b - 1]))
+        visit_pair(C, &A, &s, b - 1, P);
     if (i - b > longest) longest = i - b;
-    add_sums(C, i, &s);
+    add_sums(C, i, &s, P);
   }
   return longest;
 }
 
-/* visit_chunk_as compiled for each kernel (sph_kernel.h). */
+/* visit_chunk_as compiled for each kernel (sph_kernel.h) and pass. */
 static size_t visit_chunk(const context *shared, size_t begin, size_t end) {
   size_t longest = 0;
-#define SPH_KERNEL_BODY_ longest = visit_chunk_as(shared, &k, begin, end)
-  SPH_KERNEL_SPECIALISE(shared->K);
+#define SPH_KERNEL_BODY_ longest = visit_chunk_as(shared, &k, begin, end, P)
+  switch (shared->pass) {
+    case PASS_FIXED: {
+      const pass P = PASS_FIXED;
+      SPH_KERNEL_SPECIALISE(shared->K);
+      break;
+    }
+    case PASS_SWITCHED: {
+      const pass P = PASS_SWITCHED;
+      SPH_KERNEL_SPECIALISE(shared->K);
+      break;
+    }
+    case PASS_CD10: {
+      const pass P = PASS_CD10;
+      SPH_KERNEL_SPECIALISE(shared->K);
+      break;
+    }
+  }
 #undef SPH_KERNEL_BODY_
   return longest;
 }
@@ -190,7 +263,7 @@ static void visit_pairs(const context *C, int threads) {
   if (longest > CHUNK / 2) {
     /* Chunks may have overlapped: again, on one thread. */
     memset(C->acc, 0, C->n * sizeof *C->acc);
-    memset(C->div, 0, C->n * sizeof *C->div);
+    if (C->div != NULL) memset(C->div, 0, C->n * sizeof *C->div);
     memset(C->heat, 0, C->n * sizeof *C->heat);
     visit_pairs(C, 1);
   }
@@ -199,10 +272,17 @@ static void visit_pairs(const context *C, int threads) {
 /* Pair of A with the image `im` (sph_boundary.h): A's terms. */
 SPH_INLINE void image_pair(const context *C, const particle *A, sums *s,
                            sph_image im) {
-  particle B = load(C, im.j);
+  particle B = load(C, im.j, C->pass);
   B.x = im.x;
   B.v *= im.vsign;
-  const pair_terms t = terms(C, A, &B, A->x - B.x);
+  if (C->pass == PASS_CD10) {
+    B.dv *= im.vsign; /* a mirrored acceleration: a' = -a_j at a wall */
+    const cd10_terms t = cd10_pair(C, A, &B, A->x - B.x);
+    s->acc += B.m * t.aab * t.dWa;
+    s->heat = larger(s->heat, t.vsig);
+    return;
+  }
+  const pair_terms t = terms(C, A, &B, A->x - B.x, C->pass);
   s->acc += B.m * t.force;
   s->div += B.m * t.vab * t.dWa;
   s->heat += B.m * (t.cond - t.visc_heat);
@@ -214,7 +294,7 @@ SPH_INLINE void image_pair(const context *C, const particle *A, sums *s,
 static void visit_images(const context *C, size_t a, double reach) {
   const size_t n = C->n;
   const double *x = C->x, *h = C->h, L = C->width, support = C->support;
-  const particle A = load(C, a);
+  const particle A = load(C, a, C->pass);
   const double own = support * h[a];
   sums s = {0.0, 0.0, 0.0};
   for (int right = 0; right < 2; right++)
@@ -224,7 +304,7 @@ static void visit_images(const context *C, size_t a, double reach) {
       if (!(dx < reach)) break;
       if (dx < own || dx < support * h[im.j]) image_pair(C, &A, &s, im);
     }
-  add_sums(C, a, &s);
+  add_sums(C, a, &s, C->pass);
 }
 
 /* The particles within `reach` of an end's nearest image (few: this runs on
@@ -268,14 +348,16 @@ static double prepare(sph_particles *p, int threads) {
   return hmax;
 }
 
-/* du/dt and dh/dt from the sums (div is held in dhdt, heat in dudt). */
+/* du/dt and dh/dt from the sums (div is held in dhdt, heat in dudt), and
+ * under a switch (div v) into dalphadt. */
 static void finish_range(sph_particles *p, int energy, size_t begin,
                          size_t end) {
   const double *h = p->h->data, *omega = p->omega->data, *rho = p->rho->data,
                *prho2 = p->prho2->data;
-  double *dudt = p->dudt->data, *dhdt = p->dhdt->data;
+  double *dudt = p->dudt->data, *dhdt = p->dhdt->data, *divv = p->dalphadt;
   for (size_t a = begin; a < end; a++) {
     dudt[a] = energy ? prho2[a] * dhdt[a] + dudt[a] : 0.0;
+    if (divv != NULL) divv[a] = -dhdt[a] / (omega[a] * rho[a]);
     dhdt[a] = -h[a] * dhdt[a] / (omega[a] * rho[a]);
   }
 }
@@ -296,6 +378,7 @@ void sph_forces(sph_particles *p, const sph_kernel_type *K,
   const int threads = sph_threads(p);
   const double hmax = prepare(p, threads);
   const context C = {K,
+                     p->alpha != NULL ? PASS_SWITCHED : PASS_FIXED,
                      p->boundary,
                      p->n,
                      energy,
@@ -314,10 +397,45 @@ void sph_forces(sph_particles *p, const sph_kernel_type *K,
                      p->rho->data,
                      p->c->data,
                      p->prho2->data,
+                     p->alpha,
+                     NULL,
                      p->dvdt->data,
                      p->dhdt->data,
                      p->dudt->data};
   visit_pairs(&C, threads);
   visit_ends(&C, K->support * hmax);
   finish(p, energy, threads);
+}
+
+void sph_forces_cd10(sph_particles *p, const sph_kernel_type *K) {
+  const size_t n = p->n;
+  memset(p->target, 0, n * sizeof *p->target);
+  memset(p->vsig, 0, n * sizeof *p->vsig);
+  const context C = {K,
+                     PASS_CD10,
+                     p->boundary,
+                     n,
+                     0,
+                     p->width,
+                     K->support,
+                     0.0,
+                     0.0,
+                     0.0,
+                     p->xdata,
+                     p->vdata,
+                     p->u->data,
+                     p->m->data,
+                     p->h->data,
+                     p->inv_h->data,
+                     p->P->data,
+                     p->rho->data,
+                     p->c->data,
+                     p->prho2->data,
+                     p->alpha,
+                     p->dvdt->data,
+                     p->target,
+                     NULL,
+                     p->vsig};
+  visit_pairs(&C, sph_threads(p));
+  visit_ends(&C, K->support * p->hmax);
 }

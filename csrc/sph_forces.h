@@ -12,9 +12,17 @@ typedef struct {
   double alpha_u; /* conductivity */
 } sph_forces_params;
 
-/* dv/dt of every real particle and, if `energy`, du/dt (else du/dt = 0).
- * Needs rho, Omega, P and c; visits the images beyond the ends itself. */
+/* dv/dt of every real particle and, if `energy`, du/dt (else du/dt = 0),
+ * with p->alpha's alpha_ab under a switch, which also gets (div v) in
+ * p->dalphadt.  Needs rho, Omega, P and c; visits the images beyond the
+ * ends itself. */
 void sph_forces(sph_particles *p, const sph_kernel_type *K,
                 const sph_forces_params *par, int energy);
+
+/* cd10's second pass over the pair set (docs/physics.md 7.4), after
+ * sph_forces: sum_b m_b a_ab W'_ab(h_a) into p->target and the largest
+ * vsig_ab = (c_a + c_b)/2 - min(0, v_ab r_ab) of a's pairs into p->vsig
+ * (0 without pairs). */
+void sph_forces_cd10(sph_particles *p, const sph_kernel_type *K);
 
 #endif

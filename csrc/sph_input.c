@@ -18,7 +18,7 @@
 
 #define SPACE " \t\r\n\v\f"
 
-enum { X, V, U, H, M, KEPT }; /* the arrays kept of a dump */
+enum { X, V, U, H, M, ALPHA, KEPT }; /* the arrays kept of a dump */
 
 typedef struct {
   const char *path;
@@ -124,10 +124,13 @@ static int header_key(reader *r, sph_dump *d, header_extra *x,
   if (strcmp(key, "EOS") == 0) return name(r, key, value, p->eos);
   if (strcmp(key, "mass_rule") == 0) return name(r, key, value, p->mass);
   if (strcmp(key, "boundary") == 0) return name(r, key, value, p->boundary);
-  if (strcmp(key, "masses") == 0) {
+  if (strcmp(key, "viscosity") == 0) return name(r, key, value, p->viscosity);
+  if (strcmp(key, "alpha_min") == 0) return number(r, key, value, &p->alpha_min);
+  if (strcmp(key, "masses") == 0 || strcmp(key, "alphas") == 0) {
     if (strcmp(value, "per_dump") != 0)
-      return fail(r, 1, "expected masses=per_dump, found masses=%.40s", value);
-    d->per_dump_masses = 1;
+      return fail(r, 1, "expected %s=per_dump, found %s=%.40s", key, key,
+                  value);
+    *(key[0] == 'm' ? &d->per_dump_masses : &d->per_dump_alpha) = 1;
   }
   return GSL_SUCCESS; /* a key of someone else's: skipped */
 }
@@ -190,6 +193,10 @@ static int header_params(reader *r, sph_dump *d, const header_extra *x) {
    * boundary was walled. */
   if (strcmp(p->scene, "custom") == 0 && p->boundary[0] == '\0')
     strcpy(p->boundary, "walls");
+  /* A switch's alpha is part of the state (docs/physics.md 16.1). */
+  if (strcmp(p->viscosity, "fixed") != 0 && !d->per_dump_alpha)
+    return fail(r, 1, "viscosity=%.40s without alphas=per_dump: the file "
+                "holds no alpha to restart from", p->viscosity);
   sph_params q = *p;
   if (strcmp(q.scene, "custom") == 0) strcpy(q.scene, "uniform");
   sph_error_record e;
@@ -228,11 +235,14 @@ static void free_kept(double **a) {
 }
 
 static int read_dumps(reader *r, sph_dump *d, double equal_mass) {
-  static const char *const fields[7] = {"x", "rho", "v", "u", "h", "P", "m"};
+  /* The lines of a dump: six, then m and alpha if the header says so. */
+  const char *fields[8] = {"x", "rho", "v", "u", "h", "P"};
   /* File line of a dump -> kept array (-1: checked only). */
-  static const int kept[7] = {X, -1, V, U, H, -1, M};
+  int kept[8] = {X, -1, V, U, H, -1};
+  int lines = 6;
+  if (d->per_dump_masses) fields[lines] = "m", kept[lines++] = M;
+  if (d->per_dump_alpha) fields[lines] = "alpha", kept[lines++] = ALPHA;
   const size_t n = d->par.n;
-  const int lines = d->per_dump_masses ? 7 : 6;
   double *cur[KEPT] = {NULL}, *last[KEPT] = {NULL};
   int status = GSL_SUCCESS;
   for (int i = 0; i < KEPT; i++) {
@@ -312,6 +322,8 @@ static int read_dumps(reader *r, sph_dump *d, double equal_mass) {
   d->u = last[U];
   d->h = last[H];
   d->m = last[M];
+  if (d->per_dump_alpha) d->alpha = last[ALPHA];
+  else free(last[ALPHA]);
   if (!d->per_dump_masses)
     for (size_t a = 0; a < n; a++) d->m[a] = equal_mass;
   return GSL_SUCCESS;
@@ -450,5 +462,6 @@ void sph_input_free(sph_dump *d) {
   free(d->u);
   free(d->h);
   free(d->m);
-  d->x = d->v = d->u = d->h = d->m = NULL;
+  free(d->alpha);
+  d->x = d->v = d->u = d->h = d->m = d->alpha = NULL;
 }

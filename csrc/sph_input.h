@@ -4,10 +4,12 @@
  * The header's keys set the parameters they name over the defaults of
  * sph_params_init (N, box_width, kernel, method, init, EOS, smoothlength
  * with var_smoothlength=0, timestep with adap_timestep=0, gamma, cs, alpha,
- * beta, alpha_u, eta, cfl, mass_rule, boundary); other keys are skipped.
+ * beta, alpha_u, eta, cfl, mass_rule, boundary, viscosity, alpha_min);
+ * other keys are skipped.
  * The masses are the dump's seventh line when the header says
  * masses=per_dump, else all the header's mass= (1 if absent: the
- * original's files).  The time of the dump is the energy log's (beside the
+ * original's files); alpha is the line after them when the header says
+ * alphas=per_dump, which a file of a viscosity switch must.  The time of the dump is the energy log's (beside the
  * file, sph_output_energy_path) when the log holds one complete row per
  * complete dump, else rebuilt from the header as sphpy.read_tsv does:
  * start_time + min(k dump_interval, duration), k the dump's index (j dt for
@@ -36,8 +38,10 @@ typedef struct {
   size_t frames;         /* complete dumps in the file; the last is read */
   int time_from_log;     /* t is the energy log's (else the header's) */
   int per_dump_masses;   /* the header said masses=per_dump */
-  /* The last complete dump, par.n values each, in position order. */
-  double *x, *v, *u, *h, *m;
+  int per_dump_alpha;    /* the header said alphas=per_dump */
+  /* The last complete dump, par.n values each, in position order (alpha:
+   * NULL without alphas=per_dump). */
+  double *x, *v, *u, *h, *m, *alpha;
 } sph_dump;
 
 /* Read `path` into *dump (zeroed first; free with sph_input_free, also

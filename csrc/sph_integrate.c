@@ -10,8 +10,11 @@
  * h is not part of y (the density solves for it), but it is advanced the
  * same way with the dh/dt of the forces as the solve's starting guess: that
  * leaves the solve less to do and does not change its result.
+ * Under a viscosity switch alpha joins y and is updated as u, each update
+ * clamped (docs/physics.md 11.4, sph_switch.h).
  */
 #include "sph_integrate.h"
+#include "sph_switch.h"
 
 #include <math.h>
 #include <string.h>
@@ -64,17 +67,20 @@ static void advance_in_place(sph_particles *p, double dt, int energy) {
 static int euler_step(sph_particles *p, double dt, int energy,
                       sph_evaluate_fn eval, void *context) {
   advance_in_place(p, dt, energy);
+  if (p->alpha != NULL) sph_switch_advance(p, p->alpha, dt, p->alpha);
   return eval(context);
 }
 
 static int rk2_step(sph_particles *p, double dt, int energy,
                     sph_evaluate_fn eval, void *context) {
   advance_in_place(p, 0.5 * dt, energy);
+  if (p->alpha != NULL) sph_switch_advance(p, p->alpha, 0.5 * dt, p->alpha);
   int status = eval(context);
   if (status) return status;
   /* y_{n+1} = y_n + dt f(y_mid); the sort inside eval moved (x0, v0, u0,
-   * h0) with their particles. */
+   * h0, alpha0) with their particles. */
   advance(p, p->x0->data, p->v0->data, p->u0->data, p->h0->data, dt, energy);
+  if (p->alpha != NULL) sph_switch_advance(p, p->alpha0, dt, p->alpha);
   return eval(context);
 }
 
@@ -127,10 +133,19 @@ static void over_ranges(sph_particles *p, range_fn f, double dt, int energy) {
 static int leapfrog_step(sph_particles *p, double dt, int energy,
                          sph_evaluate_fn eval, void *context) {
   over_ranges(p, drift_range, dt, energy);
+  /* alpha* and the predicted alpha; alpha* has an array of its own, since
+   * the clamp keeps it from being the midpoint of the other two. */
+  if (p->alpha != NULL) {
+    sph_switch_advance(p, p->alpha, 0.5 * dt, p->alpha_half);
+    sph_switch_advance(p, p->alpha_half, 0.5 * dt, p->alpha);
+  }
   int status = eval(context);
   if (status) return status;
-  /* The sort inside eval moved (x0, v0, u0, h0) with their particles. */
+  /* The sort inside eval moved (x0, v0, u0, h0, alpha_half) with their
+   * particles. */
   over_ranges(p, kick_range, dt, energy);
+  if (p->alpha != NULL)
+    sph_switch_advance(p, p->alpha_half, 0.5 * dt, p->alpha);
   return GSL_SUCCESS;
 }
 

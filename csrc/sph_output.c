@@ -21,6 +21,7 @@
 struct sph_output {
   FILE *tsv, *ev;
   int masses; /* a 7th line per dump: the masses (not all equal) */
+  int alphas; /* a line per dump after it: alpha (a viscosity switch) */
   char *ev_path;
   sph_error_record *err;
 };
@@ -56,7 +57,7 @@ static int unequal_masses(const sph_sim *sim) {
 }
 
 static void write_header(FILE *f, const sph_sim *sim, double t_end,
-                         double dump_interval, int masses) {
+                         double dump_interval, int masses, int alphas) {
   const sph_params *par = sph_sim_params(sim);
   const double start = sph_sim_t(sim);
   fprintf(f, "N=%zu\tvar_smoothlength=%d\tadap_timestep=%d", par->n,
@@ -73,9 +74,11 @@ static void write_header(FILE *f, const sph_sim *sim, double t_end,
           sph_sim_field(sim, SPH_FIELD_M)[0], par->cs, par->alpha, par->beta);
   fprintf(f, "\talpha_u=%.17g\teta=%.17g\tcfl=%.17g\tmass_rule=%s",
           par->alpha_u, par->eta, par->cfl, par->mass);
-  fprintf(f, "\tboundary=%s", sph_sim_boundary(sim));
+  fprintf(f, "\tboundary=%s\tviscosity=%s\talpha_min=%.17g",
+          sph_sim_boundary(sim), par->viscosity, par->alpha_min);
   if (start != 0.0) fprintf(f, "\tstart_time=%.17g", start);
   if (masses) fputs("\tmasses=per_dump", f);
+  if (alphas) fputs("\talphas=per_dump", f);
   fputc('\n', f);
 }
 
@@ -110,7 +113,8 @@ int sph_output_open(sph_output **out, sph_sim *sim, const char *path,
     return status;
   }
   o->masses = unequal_masses(sim);
-  write_header(o->tsv, sim, t_end, dump_interval, o->masses);
+  o->alphas = strcmp(sph_sim_params(sim)->viscosity, "fixed") != 0;
+  write_header(o->tsv, sim, t_end, dump_interval, o->masses, o->alphas);
   fputs("t\tsteps\tdt\tkinetic\tinternal\ttotal\tmomentum\n", o->ev);
   *out = o;
   return GSL_SUCCESS;
@@ -139,6 +143,8 @@ int sph_output_write(sph_output *out, const sph_sim *sim) {
   for (int line = 0; line < 6; line++)
     write_line(out->tsv, sph_sim_field(sim, lines[line]), n);
   if (out->masses) write_line(out->tsv, sph_sim_field(sim, SPH_FIELD_M), n);
+  if (out->alphas)
+    write_line(out->tsv, sph_sim_field(sim, SPH_FIELD_ALPHA), n);
   int ok = flushed(out->tsv);
   if (ok) {
     double kinetic, internal, total;

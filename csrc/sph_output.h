@@ -3,15 +3,18 @@
  * Line 1: tab-separated key=value pairs (N, var_smoothlength, adap_timestep,
  * duration, box_width, dump_interval, kernel, method, init, EOS, then
  * smoothlength / timestep / gamma where they apply, then mass, cs, alpha,
- * beta, alpha_u, eta, cfl, mass_rule, boundary, then start_time for a run
- * that does not start at t = 0, then masses=per_dump, see below).  `duration` is the time the run spans, so that readers that
+ * beta, alpha_u, eta, cfl, mass_rule, boundary, viscosity, alpha_min, then
+ * start_time for a run that does not start at t = 0, then masses=per_dump
+ * and alphas=per_dump, see below).  `duration` is the time the run spans, so that readers that
  * rebuild the dump times from 0 (the original's plot.py) see the right
  * intervals; the times themselves are start_time + k dump_interval.  Then per
  * dump six lines, x, rho, v, u, h, P, each the n particles in position
  * order, tab-separated, at full precision, and a seventh line, the masses m,
  * when they are not all equal (the header then ends with masses=per_dump;
  * its mass= is the first particle's, the only one when they are equal, so
- * equal-mass files are the original's six lines per dump).  The energy log (path rule:
+ * equal-mass files are the original's six lines per dump), and after it,
+ * under a viscosity switch, a line of each particle's alpha (the header
+ * then ends with alphas=per_dump).  The energy log (path rule:
  * sph_output_energy_path) has a header line and one row per dump: t, steps,
  * dt, kinetic, internal, total, momentum.
  */

@@ -5,6 +5,7 @@
 #include "sph_error.h"
 
 #include <stdlib.h>
+#include <string.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -23,6 +24,11 @@ static int threads_allowed(void) {
    &(p)->c,  &(p)->prho2, &(p)->dvdt, &(p)->dudt, &(p)->dhdt, &(p)->x0,   \
    &(p)->v0, &(p)->u0,   &(p)->h0,   &(p)->inv_h}
 enum { N_FIELDS = SPH_PARTICLE_ARRAYS, N_ARRAYS = N_FIELDS + 2 };
+/* The arrays of a viscosity switch (see the header). */
+#define SWITCH_FIELDS(p)                                          \
+  {&(p)->alpha, &(p)->alpha0, &(p)->alpha_half, &(p)->dalphadt, \
+   &(p)->target, &(p)->vsig}
+enum { N_SWITCH = 6 };
 
 /* All arrays live in one block, array k at k * stride doubles: 18 doubles,
  * 144 bytes, per particle.  The stride is a multiple of 4 kB plus three
@@ -35,9 +41,10 @@ static size_t stride_of(size_t n) {
   return (n + page - 1) / page * page + lines;
 }
 
-double sph_particles_bytes(size_t n) {
+double sph_particles_bytes(size_t n, int switched) {
+  const double arrays = N_ARRAYS + (switched ? N_SWITCH : 0);
   return (double)sizeof(sph_particles) +
-         (double)N_ARRAYS * (double)stride_of(n) * (double)sizeof(double);
+         arrays * (double)stride_of(n) * (double)sizeof(double);
 }
 
 double sph_particles_h_cap(const sph_particles *p, double support) {
@@ -46,10 +53,13 @@ double sph_particles_h_cap(const sph_particles *p, double support) {
 
 sph_particles *sph_particles_alloc(size_t n, double width,
                                    const sph_boundary_type *boundary,
-                                   sph_error_record *err) {
+                                   int switched, sph_error_record *err) {
   sph_particles *p = calloc(1, sizeof *p);
   const size_t stride = stride_of(n);
-  if (p == NULL || !(p->store = calloc(N_ARRAYS * stride, sizeof(double)))) {
+  if (p == NULL || !(p->store = calloc(N_ARRAYS * stride, sizeof(double))) ||
+      (switched &&
+       !(p->switch_store = calloc(N_SWITCH * stride, sizeof(double))))) {
+    if (p != NULL) free(p->store);
     free(p);
     sph_error(err, GSL_ENOMEM, "cannot allocate particles (n = %zu)", n);
     return NULL;
@@ -68,11 +78,17 @@ sph_particles *sph_particles_alloc(size_t n, double width,
   p->vdata = p->store + (N_FIELDS + 1) * stride;
   p->x = gsl_vector_view_array(p->xdata, n);
   p->v = gsl_vector_view_array(p->vdata, n);
+  if (switched) {
+    double **arrays[] = SWITCH_FIELDS(p);
+    for (size_t f = 0; f < N_SWITCH; f++)
+      *arrays[f] = p->switch_store + f * stride;
+  }
   return p;
 }
 
 void sph_particles_free(sph_particles *p) {
   if (p == NULL) return;
+  free(p->switch_store);
   free(p->store);
   free(p);
 }
@@ -124,16 +140,18 @@ static void reorder(double *a, size_t n, size_t left, size_t right) {
 int sph_particles_sort(sph_particles *p, size_t max_swaps, size_t *swaps,
                        sph_error_record *err) {
   double *x = p->xdata;
-  double *carried[] = {p->vdata,     p->u->data,  p->m->data,
-                       p->h->data,   p->x0->data, p->v0->data,
-                       p->u0->data,  p->h0->data};
-  enum { CARRIED = sizeof carried / sizeof carried[0] };
+  /* The state of a switch comes last: without one it is not carried. */
+  double *carried[] = {p->vdata,    p->u->data,  p->m->data,  p->h->data,
+                       p->x0->data, p->v0->data, p->u0->data, p->h0->data,
+                       p->alpha,    p->alpha0,   p->alpha_half};
+  const size_t fields =
+      sizeof carried / sizeof carried[0] - (p->alpha != NULL ? 0 : 3);
   if (p->boundary == SPH_BOUNDARY_PERIODIC) {
     size_t left, right;
     wrap(p, &left, &right);
     if (left + right > 0) {
       reorder(x, p->n, left, right);
-      for (size_t f = 0; f < CARRIED; f++) reorder(carried[f], p->n, left, right);
+      for (size_t f = 0; f < fields; f++) reorder(carried[f], p->n, left, right);
     }
   }
   size_t made = 0;
@@ -148,7 +166,7 @@ int sph_particles_sort(sph_particles *p, size_t max_swaps, size_t *swaps,
             max_swaps, j, x[j], x[j - 1]);
       }
       swap(x, j, j - 1);
-      for (size_t f = 0; f < CARRIED; f++) swap(carried[f], j, j - 1);
+      for (size_t f = 0; f < fields; f++) swap(carried[f], j, j - 1);
       made++;
     }
   }
@@ -174,6 +192,7 @@ void sph_particles_save(sph_particles *p) {
   gsl_vector_memcpy(p->v0, &p->v.vector);
   gsl_vector_memcpy(p->u0, p->u);
   gsl_vector_memcpy(p->h0, p->h);
+  if (p->alpha) memcpy(p->alpha0, p->alpha, p->n * sizeof *p->alpha);
 }
 
 void sph_particles_restore(sph_particles *p) {
@@ -181,5 +200,6 @@ void sph_particles_restore(sph_particles *p) {
   gsl_vector_memcpy(&p->v.vector, p->v0);
   gsl_vector_memcpy(p->u, p->u0);
   gsl_vector_memcpy(p->h, p->h0);
+  if (p->alpha) memcpy(p->alpha, p->alpha0, p->n * sizeof *p->alpha);
 }
 

@@ -35,24 +35,33 @@ typedef struct {
   gsl_vector *inv_h;               /* 1/h, for the forces */
   gsl_vector *dvdt, *dudt, *dhdt;  /* derivatives */
   gsl_vector *x0, *v0, *u0, *h0;   /* the state at the start of a step */
+  /* Under a viscosity switch (docs/physics.md 7.2; all NULL under `fixed`,
+   * which stores nothing per particle): alpha, its value at the start of a
+   * step, leapfrog's half-kicked alpha*, d alpha/dt (which holds (div v)
+   * between the force pass and the switch's rates), and cd10's target and
+   * signal speed; in a block of their own, switch_store. */
+  double *alpha, *alpha0, *alpha_half, *dalphadt, *target, *vsig;
+  double alpha_min, alpha_max; /* alpha's range */
+  double *switch_store;
   /* The storage: one block for all arrays (see sph_particles.c). */
   double *store, *xdata, *vdata;
   gsl_vector_view views[SPH_PARTICLE_ARRAYS];
 } sph_particles;
 
-/* Allocate n particles in a box of `width`; fields are zero.  NULL on
- * failure (recorded in *err). */
+/* Allocate n particles in a box of `width`; fields are zero; with
+ * `switched`, the arrays of a viscosity switch too.  NULL on failure
+ * (recorded in *err). */
 sph_particles *sph_particles_alloc(size_t n, double width,
                                    const sph_boundary_type *boundary,
-                                   sph_error_record *err);
+                                   int switched, sph_error_record *err);
 void sph_particles_free(sph_particles *p);
 
 /* The largest h the box admits for a kernel of support R: width times the
  * boundary's max_reach over R (docs/physics.md sections 4.5, 12). */
 double sph_particles_h_cap(const sph_particles *p, double support);
 
-/* The bytes sph_particles_alloc(n, ...) allocates. */
-double sph_particles_bytes(size_t n);
+/* The bytes sph_particles_alloc(n, ..., switched, ...) allocates. */
+double sph_particles_bytes(size_t n, int switched);
 
 /* Restore position order by insertion sort (cheap: 1D particles rarely
  * cross), moving every per-particle state field with its particle, and add
@@ -68,7 +77,8 @@ int sph_particles_sort(sph_particles *p, size_t max_swaps, size_t *swaps,
  * nright (a diagnostic). */
 void sph_particles_count_ghosts(sph_particles *p, double reach);
 
-/* Copy the state (x, v, u, h) into / back from (x0, v0, u0, h0). */
+/* Copy the state (x, v, u, h, and alpha under a switch) into / back from
+ * (x0, v0, u0, h0, alpha0). */
 void sph_particles_save(sph_particles *p);
 void sph_particles_restore(sph_particles *p);
 

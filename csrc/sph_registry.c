@@ -8,6 +8,8 @@
 
 #include <string.h>
 
+const char *const sph_viscosities[] = {"fixed", "mm97", "cd10", NULL};
+
 /* Entry i of a NULL-terminated array of descriptors with a `name`. */
 #define NAME_OF(list, i)                                  \
   do {                                                    \
@@ -16,6 +18,13 @@
     return NULL;                                          \
   } while (0)
 
+/* Entry i of a NULL-terminated list of names. */
+static const char *entry(const char *const *names, size_t i) {
+  for (size_t k = 0; names[k] != NULL; k++)
+    if (k == i) return names[k];
+  return NULL;
+}
+
 const char *sph_registry_name(sph_registry r, size_t i) {
   switch (r) {
     case SPH_REGISTRY_KERNELS: NAME_OF(sph_kernels, i);
@@ -23,10 +32,8 @@ const char *sph_registry_name(sph_registry r, size_t i) {
     case SPH_REGISTRY_EOSES: NAME_OF(sph_eoses, i);
     case SPH_REGISTRY_SCENES: NAME_OF(sph_scenes, i);
     case SPH_REGISTRY_BOUNDARIES: NAME_OF(sph_boundaries, i);
-    case SPH_REGISTRY_MASS_RULES:
-      for (size_t k = 0; sph_mass_rules[k] != NULL; k++)
-        if (k == i) return sph_mass_rules[k];
-      return NULL;
+    case SPH_REGISTRY_MASS_RULES: return entry(sph_mass_rules, i);
+    case SPH_REGISTRY_VISCOSITIES: return entry(sph_viscosities, i);
   }
   return NULL;
 }

@@ -16,6 +16,7 @@
 #include "sph_particles.h"
 #include "sph_registry.h"
 #include "sph_scenes.h"
+#include "sph_switch.h"
 #include "sph_tuner.h"
 
 #include <math.h>
@@ -34,6 +35,10 @@ struct sph_sim {
   const sph_kernel_type *kernel;
   const sph_eos_type *eos;
   const sph_integrator_type *integrator;
+  sph_viscosity_id viscosity;
+  /* SPH_FIELD_ALPHA and SPH_FIELD_DALPHADT under `fixed`: made when first
+   * asked for (sph_sim_field). */
+  double *fixed_alpha, *fixed_dalphadt;
   sph_eos_params eos_par;
   sph_forces_params forces_par;
   sph_particles *p;
@@ -58,6 +63,8 @@ void sph_params_init(sph_params *par) {
   par->gamma = 5.0 / 3.0;
   par->cs = 1.0;
   par->alpha = 1.0;
+  strcpy(par->viscosity, "fixed");
+  par->alpha_min = 0.1;
   par->beta = 2.0;
   par->alpha_u = 1.0;
   par->eta = 1.3;
@@ -122,6 +129,18 @@ int sph_params_check(const sph_params *par, sph_error_record *err) {
     return bad(err, "cs", par->cs, "finite and > 0");
   if (!(isfinite(par->alpha) && par->alpha >= 0.0))
     return bad(err, "alpha", par->alpha, "finite and >= 0");
+  if (memchr(par->viscosity, 0, SPH_NAME_LEN) == NULL ||
+      sph_viscosity_lookup(par->viscosity) < 0)
+    return bad_name(err, "viscosity", par->viscosity);
+  if (!(isfinite(par->alpha_min) && par->alpha_min >= 0.0))
+    return bad(err, "alpha_min", par->alpha_min, "finite and >= 0");
+  /* Under `fixed` alpha_min is not used (alpha may be below it). */
+  if (sph_viscosity_lookup(par->viscosity) != SPH_VISCOSITY_FIXED &&
+      !(par->alpha_min <= par->alpha))
+    return sph_error(err, GSL_EINVAL,
+                     "invalid alpha_min = %.17g: must be <= alpha = %.17g "
+                     "(alpha_max of viscosity %s)",
+                     par->alpha_min, par->alpha, par->viscosity);
   if (!(isfinite(par->beta) && par->beta >= 0.0))
     return bad(err, "beta", par->beta, "finite and >= 0");
   if (!(isfinite(par->alpha_u) && par->alpha_u >= 0.0))
@@ -164,8 +183,14 @@ int sph_params_check(const sph_params *par, sph_error_record *err) {
   return GSL_SUCCESS;
 }
 
+/* Whether par's viscosity is a switch (a per-particle alpha). */
+static int switched(const sph_params *par) {
+  return sph_viscosity_lookup(par->viscosity) > SPH_VISCOSITY_FIXED;
+}
+
 double sph_sim_memory(const sph_params *par) {
-  return (double)sizeof(sph_sim) + sph_particles_bytes(par->n);
+  return (double)sizeof(sph_sim) +
+         sph_particles_bytes(par->n, switched(par));
 }
 
 static double now(void) {
@@ -225,6 +250,11 @@ static int check_state(sph_sim *sim) {
       return sph_error_failure(err, GSL_ERUNAWAY, "u", (long)a, u[a],
                                "negative internal energy u = %.17g of "
                                "particle %zu", u[a], a);
+    if (p->alpha != NULL && !isfinite(p->alpha[a]))
+      return sph_error_failure(err, GSL_ERUNAWAY, "alpha", (long)a,
+                               p->alpha[a],
+                               "non-finite viscosity alpha = %g of particle "
+                               "%zu", p->alpha[a], a);
   }
   return GSL_SUCCESS;
 }
@@ -276,7 +306,11 @@ static int evaluate(void *context) {
   status = check_field(err, p->dvdt, "dvdt", "acceleration", 0);
   if (!status && sim->eos->evolves_energy) /* else du/dt = 0 */
     status = check_field(err, p->dudt, "dudt", "heating rate", 0);
-  return status;
+  if (status || p->alpha == NULL) return status;
+  /* The switch: (div v) is in dalphadt; cd10 needs the accelerations. */
+  if (sim->viscosity == SPH_VISCOSITY_CD10) sph_forces_cd10(p, sim->kernel);
+  sph_switch_rates(p, sim->viscosity, sim->kernel->support);
+  return GSL_SUCCESS;
 }
 
 /* A first guess of h from the spacing of each particle's neighbours (the
@@ -314,17 +348,24 @@ static int setup(sph_sim **out, const sph_params *par, sph_error_record *err) {
   sim->kernel = sph_kernel_lookup(par->kernel);
   sim->eos = sph_eos_lookup(par->eos);
   sim->integrator = sph_integrator_lookup(par->integrator);
+  sim->viscosity = (sph_viscosity_id)sph_viscosity_lookup(par->viscosity);
   sim->eos_par = (sph_eos_params){par->gamma, par->cs};
   sim->forces_par = (sph_forces_params){par->alpha, par->beta, par->alpha_u};
   sim->max_swaps = par->max_order_changes ? par->max_order_changes : par->n;
   sph_error_clear(&sim->err);
   /* The boundary by name from now on (a custom run has no scene). */
   strcpy(sim->par.boundary, boundary_of(par)->name);
-  sim->p = sph_particles_alloc(par->n, par->width, boundary_of(par), err);
+  sim->p = sph_particles_alloc(par->n, par->width, boundary_of(par),
+                               switched(par), err);
   if (sim->p == NULL) {
     free(sim);
     return GSL_ENOMEM;
   }
+  /* A switch starts at alpha_max (docs/physics.md 7.2). */
+  sim->p->alpha_min = par->alpha_min;
+  sim->p->alpha_max = par->alpha;
+  if (sim->p->alpha != NULL)
+    for (size_t a = 0; a < par->n; a++) sim->p->alpha[a] = par->alpha;
   sph_tuner_init(&sim->tuner, sph_threads(sim->p));
   *out = sim;
   return GSL_SUCCESS;
@@ -481,11 +522,17 @@ int sph_sim_alloc_arrays(sph_sim **out, const sph_params *par, const double *x,
 
 int sph_sim_alloc_restart(sph_sim **out, const sph_params *par,
                           const double *x, const double *v, const double *u,
-                          const double *m, const double *h, double t,
+                          const double *m, const double *h,
+                          const double *alpha, double t,
                           sph_error_record *err) {
   *out = NULL;
   if (!isfinite(t))
     return bad(err, "restart time", t, "finite");
+  for (size_t a = 0; alpha != NULL && a < par->n; a++)
+    if (!isfinite(alpha[a]))
+      return sph_error(err, GSL_EINVAL,
+                       "invalid alpha (finite): %.17g at particle %zu",
+                       alpha[a], a);
   if (memchr(par->scene, 0, SPH_NAME_LEN) == NULL)
     return bad_name(err, "scene", par->scene);
   /* "custom" (particles of one's own) is no registered scene: the checks
@@ -510,6 +557,8 @@ int sph_sim_alloc_restart(sph_sim **out, const sph_params *par,
   memcpy(p->v.vector.data, v, par->n * sizeof *v);
   memcpy(p->u->data, u, par->n * sizeof *u);
   memcpy(p->m->data, m, par->n * sizeof *m);
+  for (size_t a = 0; p->alpha != NULL && alpha != NULL && a < par->n; a++)
+    p->alpha[a] = sph_switch_clamp(p, alpha[a]);
   return start(out, h, 0, err);
 }
 
@@ -517,6 +566,8 @@ const char *sph_sim_warnings(const sph_sim *sim) { return sim->warnings; }
 
 void sph_sim_free(sph_sim *sim) {
   if (sim == NULL) return;
+  free(sim->fixed_alpha);
+  free(sim->fixed_dalphadt);
   sph_particles_free(sim->p);
   free(sim);
 }
@@ -561,6 +612,8 @@ int sph_sim_step(sph_sim *sim, double dt, double t_stop, double *dt_taken) {
   const double started = now();
   int status = sim->integrator->step(p, dt, sim->eos->evolves_energy, evaluate,
                                      sim);
+  /* cd10's raise ends the step (docs/physics.md 7.4, 11.4). */
+  if (!status && sim->viscosity == SPH_VISCOSITY_CD10) sph_switch_raise(p);
   /* A last kick after the evaluation (leapfrog) can spoil the state. */
   if (!status) status = check_state(sim);
   sph_tuner_record(&sim->tuner, now() - started);
@@ -729,6 +782,17 @@ size_t sph_sim_ghosts(const sph_sim *sim) {
   return sim->p->nleft + sim->p->nright;
 }
 
+/* Under `fixed`: the alpha parameter for every particle (`alpha`), or 0
+ * (d alpha/dt), in an array made the first time it is asked for. */
+static const double *fixed_field(const sph_sim *sim, int alpha) {
+  sph_sim *own = (sph_sim *)sim; /* the cache is no part of the state */
+  double **field = alpha ? &own->fixed_alpha : &own->fixed_dalphadt;
+  if (*field == NULL && (*field = malloc(sim->p->n * sizeof **field)) != NULL)
+    for (size_t a = 0; a < sim->p->n; a++)
+      (*field)[a] = alpha ? sim->par.alpha : 0.0;
+  return *field;
+}
+
 const double *sph_sim_field(const sph_sim *sim, sph_field field) {
   const sph_particles *p = sim->p;
   switch (field) {
@@ -743,6 +807,10 @@ const double *sph_sim_field(const sph_sim *sim, sph_field field) {
     case SPH_FIELD_C: return p->c->data;
     case SPH_FIELD_DVDT: return p->dvdt->data;
     case SPH_FIELD_DUDT: return p->dudt->data;
+    case SPH_FIELD_ALPHA:
+      return p->alpha != NULL ? p->alpha : fixed_field(sim, 1);
+    case SPH_FIELD_DALPHADT:
+      return p->dalphadt != NULL ? p->dalphadt : fixed_field(sim, 0);
   }
   return NULL;
 }

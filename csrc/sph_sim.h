@@ -29,6 +29,11 @@ typedef struct {
   double gamma;                     /* adiabatic index. Default 5/3 */
   double cs;                        /* isothermal sound speed. Default 1 */
   double alpha, beta;               /* viscosity. Default 1, 2 */
+  /* How alpha is set (sph_registry.h: sph_viscosities; docs/physics.md
+   * 7.2): "fixed", or a switch with a per-particle alpha in [alpha_min,
+   * alpha].  Default "fixed", 0.1 */
+  char viscosity[SPH_NAME_LEN];
+  double alpha_min;
   double alpha_u;                   /* conductivity. Default 1 */
   double eta;                       /* h = eta m / rho. Default 1.3 */
   double cfl;                       /* timestep factor. Default 0.25 */
@@ -54,7 +59,11 @@ typedef enum {
   SPH_FIELD_OMEGA,
   SPH_FIELD_C,
   SPH_FIELD_DVDT,
-  SPH_FIELD_DUDT
+  SPH_FIELD_DUDT,
+  /* Each particle's alpha and d alpha/dt; under `fixed` the alpha
+   * parameter and 0 (arrays made when first asked for). */
+  SPH_FIELD_ALPHA,
+  SPH_FIELD_DALPHADT
 } sph_field;
 
 /* Fill *par with the defaults above. */
@@ -80,7 +89,10 @@ int sph_sim_alloc_arrays(sph_sim **sim, const sph_params *par, const double *x,
                          sph_error_record *err);
 
 /* A simulation continued from a saved state (a restart: sph_input.h reads
- * one from a TSV file).  As sph_sim_alloc_arrays, except that the scene
+ * one from a TSV file).  As sph_sim_alloc_arrays, and alpha: under a switch
+ * the dump's (finite; clamped into [alpha_min, alpha], which a restart's
+ * options may have changed), or NULL to start at alpha as a new run does;
+ * ignored under `fixed`.  Except that the scene
  * stays par->scene, the one the run began with (the name only: the state
  * is x, v, u, m; "custom" for particles of one's own, which then needs
  * par->boundary), the clock starts at t (finite) instead of 0, and a
@@ -91,7 +103,8 @@ int sph_sim_alloc_arrays(sph_sim **sim, const sph_params *par, const double *x,
  * does anything else; steps, dt_last and the order changes start at 0. */
 int sph_sim_alloc_restart(sph_sim **sim, const sph_params *par,
                           const double *x, const double *v, const double *u,
-                          const double *m, const double *h, double t,
+                          const double *m, const double *h,
+                          const double *alpha, double t,
                           sph_error_record *err);
 
 /* Warnings about the set-up, one per line ("" if none): an inexact scene,
@@ -172,7 +185,9 @@ size_t sph_sim_ghosts(const sph_sim *sim);
 void sph_sim_h_counts(const sph_sim *sim, unsigned long *sums,
                       unsigned long *solves);
 
-/* The n values of a field, in position order; valid until sph_sim_free. */
+/* The n values of a field, in position order; valid until sph_sim_free.
+ * NULL if the array of SPH_FIELD_ALPHA or SPH_FIELD_DALPHADT under `fixed`
+ * cannot be allocated. */
 const double *sph_sim_field(const sph_sim *sim, sph_field field);
 
 /* sum m v^2 / 2, sum m u, their sum; and sum m v. */

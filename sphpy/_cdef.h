@@ -25,6 +25,8 @@ typedef struct {
   double gamma;
   double cs;
   double alpha, beta;
+  char viscosity[...];
+  double alpha_min;
   double alpha_u;
   double eta;
   double cfl;
@@ -50,7 +52,8 @@ typedef struct {
 
 typedef enum {
   SPH_REGISTRY_KERNELS, SPH_REGISTRY_INTEGRATORS, SPH_REGISTRY_EOSES,
-  SPH_REGISTRY_SCENES, SPH_REGISTRY_MASS_RULES, SPH_REGISTRY_BOUNDARIES, ...
+  SPH_REGISTRY_SCENES, SPH_REGISTRY_MASS_RULES, SPH_REGISTRY_BOUNDARIES,
+  SPH_REGISTRY_VISCOSITIES, ...
 } sph_registry;
 const char *sph_registry_name(sph_registry r, size_t i);
 
@@ -65,7 +68,7 @@ typedef struct sph_output sph_output;
 typedef enum {
   SPH_FIELD_X, SPH_FIELD_V, SPH_FIELD_U, SPH_FIELD_M, SPH_FIELD_RHO,
   SPH_FIELD_H, SPH_FIELD_P, SPH_FIELD_OMEGA, SPH_FIELD_C, SPH_FIELD_DVDT,
-  SPH_FIELD_DUDT, ...
+  SPH_FIELD_DUDT, SPH_FIELD_ALPHA, SPH_FIELD_DALPHADT, ...
 } sph_field;
 
 void sph_params_init(sph_params *par);
@@ -78,7 +81,8 @@ int sph_sim_alloc_arrays(sph_sim **sim, const sph_params *par, const double *x,
                          sph_error_record *err);
 int sph_sim_alloc_restart(sph_sim **sim, const sph_params *par,
                           const double *x, const double *v, const double *u,
-                          const double *m, const double *h, double t,
+                          const double *m, const double *h,
+                          const double *alpha, double t,
                           sph_error_record *err);
 const char *sph_sim_warnings(const sph_sim *sim);
 const sph_error_record *sph_sim_error(const sph_sim *sim);

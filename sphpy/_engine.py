@@ -27,6 +27,9 @@ _FIELDS = {
     "P": lib.SPH_FIELD_P, "omega": lib.SPH_FIELD_OMEGA, "c": lib.SPH_FIELD_C,
     "dvdt": lib.SPH_FIELD_DVDT, "dudt": lib.SPH_FIELD_DUDT,
 }
+#: Viewed when first asked for: under viscosity "fixed" the engine makes
+#: their arrays (alpha everywhere, 0) only then (csrc/sph_sim.h).
+_SWITCH_FIELDS = {"alpha": lib.SPH_FIELD_ALPHA, "dalphadt": lib.SPH_FIELD_DALPHADT}
 
 
 def check(status, record):
@@ -48,12 +51,13 @@ def check(status, record):
 _REGISTRIES = {"kernels": lib.SPH_REGISTRY_KERNELS, "integrators": lib.SPH_REGISTRY_INTEGRATORS,
                "eoses": lib.SPH_REGISTRY_EOSES, "scenes": lib.SPH_REGISTRY_SCENES,
                "mass_rules": lib.SPH_REGISTRY_MASS_RULES,
-               "boundaries": lib.SPH_REGISTRY_BOUNDARIES}
+               "boundaries": lib.SPH_REGISTRY_BOUNDARIES,
+               "viscosities": lib.SPH_REGISTRY_VISCOSITIES}
 
 
 def registry(name):
     """The names of one of the C engine's registries (kernels, integrators,
-    eoses, scenes, mass_rules), in its order."""
+    eoses, scenes, mass_rules, boundaries, viscosities), in its order."""
     names, i = [], 0
     while (entry := lib.sph_registry_name(_REGISTRIES[name], i)) != ffi.NULL:
         names.append(ffi.string(entry).decode())
@@ -72,7 +76,7 @@ def energy_log_path(path):
 
 def _params(n, width, *, scene="uniform", eos, gamma, cs, integrator, kernel, mass,
             boundary, amplitude, smoothing_length, timestep, alpha, beta, alpha_u, eta,
-            cfl, dt_min, max_steps, max_order_changes):
+            cfl, dt_min, max_steps, max_order_changes, viscosity="fixed", alpha_min=0.1):
     par = ffi.new("sph_params *")
     lib.sph_params_init(par)
     par.n = n
@@ -86,6 +90,8 @@ def _params(n, width, *, scene="uniform", eos, gamma, cs, integrator, kernel, ma
     par.amplitude = amplitude
     par.gamma, par.cs = gamma, cs
     par.alpha, par.beta, par.alpha_u = alpha, beta, alpha_u
+    par.viscosity = viscosity.encode()
+    par.alpha_min = alpha_min
     par.eta, par.cfl = eta, cfl
     par.smoothing_length = smoothing_length or 0.0
     par.timestep = timestep or 0.0
@@ -102,8 +108,9 @@ class Engine:
     for as long as they exist."""
 
     def __init__(self, x, v, u, m, width, *, scene=None, restart=None, **params):
-        """`restart`: (h, t) to continue a run of `scene` (its name only) from
-        the state x, v, u, m at time t, the h solve starting from h
+        """`restart`: (h, t, alpha) to continue a run of `scene` (its name
+        only) from the state x, v, u, m (and under a viscosity switch alpha;
+        None: start at alpha_max) at time t, the h solve starting from h
         (sph_sim_alloc_restart)."""
         n = len(x) if scene is None or restart is not None else params.pop("n")
         params.pop("n", None)
@@ -111,9 +118,12 @@ class Engine:
         out = ffi.new("sph_sim **")
         record = ffi.new("sph_error_record *")
         if restart is not None:
-            arrays = [np.ascontiguousarray(a, dtype=np.float64) for a in (x, v, u, m, restart[0])]
+            h, t, alpha = restart
+            arrays = [np.ascontiguousarray(a, dtype=np.float64) for a in (x, v, u, m, h)]
+            alpha = ffi.NULL if alpha is None else ffi.from_buffer(
+                "double[]", np.ascontiguousarray(alpha, dtype=np.float64))
             check(lib.sph_sim_alloc_restart(
-                out, par, *(ffi.from_buffer("double[]", a) for a in arrays), float(restart[1]),
+                out, par, *(ffi.from_buffer("double[]", a) for a in arrays), alpha, float(t),
                 record), record)
         elif scene is None:
             arrays = [np.ascontiguousarray(a, dtype=np.float64) for a in (x, v, u, m)]
@@ -131,8 +141,10 @@ class Engine:
         sim = self._sim
         # The destructor closure holds `sim`: the view's buffer keeps this
         # pointer, so the engine outlives every view of it.
-        pointer = ffi.gc(ffi.cast("double *", lib.sph_sim_field(sim, field)),
-                         lambda _pointer, _sim=sim: None)
+        raw = lib.sph_sim_field(sim, field)
+        if raw == ffi.NULL:  # the alpha fields of `fixed`, made on demand
+            raise MemoryError(f"cannot allocate a field of {self.n} particles")
+        pointer = ffi.gc(ffi.cast("double *", raw), lambda _pointer, _sim=sim: None)
         array = np.frombuffer(ffi.buffer(pointer, 8 * self.n), dtype=np.float64)
         array.flags.writeable = False
         return array
@@ -140,6 +152,9 @@ class Engine:
     def __getattr__(self, name):
         views = self.__dict__.get("_views")
         if views is not None and name in views:
+            return views[name]
+        if views is not None and name in _SWITCH_FIELDS:
+            views[name] = self._view(_SWITCH_FIELDS[name])
             return views[name]
         raise AttributeError(name)
 

@@ -108,6 +108,7 @@ _PARAM_DEST = {
     "engine": "engine", "gamma": "gamma", "alpha": "alpha", "beta": "beta",
     "alpha_u": "alpha_u", "eta": "eta", "cfl": "cfl", "cs": "cs",
     "mass": "mass", "mass rule": "mass", "amplitude": "amplitude",
+    "viscosity": "viscosity", "alpha_min": "alpha_min",
 }
 
 # dest -> the first (short) name of each option of `sphpy run` with a value.
@@ -120,7 +121,8 @@ _DUMPS_MAX = 1e8
 
 def _run_parser(sub):
     # The names Simulation accepts (imported here, not for `sphpy plot`).
-    from .simulation import ENGINES, EOSES, INTEGRATORS, KERNELS, MASS_RULES, SCENES
+    from .simulation import (ENGINES, EOSES, INTEGRATORS, KERNELS, MASS_RULES, SCENES,
+                             VISCOSITIES)
 
     p = sub.add_parser("run", add_help=False, help="run a simulation (the binary's options)")
 
@@ -182,6 +184,11 @@ def _run_parser(sub):
                                           ("cs", "isothermal sound speed", 1.0, "1")):
         add("--" + name, convert=_finite, default=default, metavar=name[0].upper(),
             help=f"{meaning} ({shown})")
+    add("--viscosity", convert=_one_of(VISCOSITIES), default="fixed", metavar="V",
+        help="how alpha is set: " + " | ".join(VISCOSITIES) + " (fixed: --alpha everywhere; "
+             "a switch: each particle's alpha in [--alpha-min, --alpha])")
+    add("--alpha-min", convert=_finite, default=0.1, metavar="A",
+        help="a switch's smallest alpha (0.1)")
     p.set_defaults(command=_run)
 
 
@@ -224,7 +231,7 @@ def _parameters(args):
                 timestep=args.timestep, alpha=args.alpha, beta=args.beta,
                 alpha_u=args.alpha_u, eta=args.eta, cfl=args.cfl, cs=args.cs,
                 engine=args.engine, kernel=args.kernel, mass=args.mass,
-                amplitude=args.amplitude)
+                amplitude=args.amplitude, viscosity=args.viscosity, alpha_min=args.alpha_min)
 
 
 # dest of an option -> Simulation's keyword, for the options a restart takes.
@@ -232,7 +239,7 @@ _RESTART_OVERRIDES = {
     "smoothing_length": "smoothing_length", "timestep": "timestep", "width": "width",
     "method": "integrator", "eos": "eos", "kernel": "kernel", "gamma": "gamma",
     "alpha": "alpha", "beta": "beta", "alpha_u": "alpha_u", "eta": "eta", "cfl": "cfl",
-    "cs": "cs", "engine": "engine"}
+    "cs": "cs", "engine": "engine", "viscosity": "viscosity", "alpha_min": "alpha_min"}
 
 
 def _restart(args):

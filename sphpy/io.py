@@ -5,8 +5,11 @@ The TSV file
     then, per dump ("frame"), exactly six lines: x, rho, v, u, h, P, each the N
     real particles in position order, tab-separated, numbers as C ``%.17g``;
     and a seventh, the masses m, only when they are not all equal: the header
-    then ends with ``masses=per_dump`` (its ``mass`` is the first particle's).
-    Equal-mass files, the original's among them, have six lines per frame.
+    then ends with ``masses=per_dump`` (its ``mass`` is the first particle's);
+    then, for a run with a viscosity switch (``viscosity`` not ``fixed``), one
+    more, each particle's alpha: the header then ends with ``alphas=per_dump``.
+    Equal-mass files of fixed alpha, the original's among them, have six lines per
+    frame.
 
 Frame k is at time ``min(k * dump_interval, duration)``; the t = 0 frame and the
 final frame (at ``duration`` exactly) are always written. With a fixed timestep
@@ -44,6 +47,7 @@ from .errors import FormatError, InvalidParameterError, OutputError
 __all__ = [
     "FIELDS",
     "MASS_FIELD",
+    "ALPHA_FIELD",
     "HEADER_KEYS",
     "ENERGY_COLUMNS",
     "TsvData",
@@ -62,6 +66,9 @@ FIELDS = ("x", "rho", "v", "u", "h", "P")
 
 #: The seventh line of each frame when the header says ``masses=per_dump``.
 MASS_FIELD = "m"
+
+#: The last line of each frame when the header says ``alphas=per_dump``.
+ALPHA_FIELD = "alpha"
 
 #: Header keys in the order they are written. ``smoothlength`` appears only for a
 #: fixed smoothing length, ``timestep`` only for a fixed timestep, ``gamma``
@@ -92,15 +99,19 @@ HEADER_KEYS = (
     "cfl",
     "mass_rule",
     "boundary",
+    "viscosity",
+    "alpha_min",
     "start_time",
     "masses",
+    "alphas",
 )
 
 #: Columns of the energy log, in file order.
 ENERGY_COLUMNS = ("t", "steps", "dt", "kinetic", "internal", "total", "momentum")
 
 _INT_KEYS = frozenset({"N", "var_smoothlength", "adap_timestep"})
-_STR_KEYS = frozenset({"kernel", "method", "init", "EOS", "mass_rule", "boundary", "masses"})
+_STR_KEYS = frozenset({"kernel", "method", "init", "EOS", "mass_rule", "boundary", "viscosity",
+                       "masses", "alphas"})
 _FLOAT_KEYS = frozenset(HEADER_KEYS) - _INT_KEYS - _STR_KEYS
 
 _INT_RE = re.compile(r"[+-]?[0-9]+\Z")
@@ -178,9 +189,10 @@ def run_header(params: dict, scene: str, mass: float, duration: float,
                dump_interval: float, start_time: float = 0.0, masses=None) -> dict:
     """The header of a run as the C writer builds it (csrc/sph_output.c): `params` as held
     by `sphpy.Simulation` (n, width, integrator, kernel, eos, smoothing_length and timestep
-    (None when variable / adaptive), gamma, cs, alpha, beta, alpha_u, eta, cfl), the scene's
-    name, the particle mass of the first particle, the span of the run and its start;
-    `masses` (all the particles' masses): ``masses=per_dump`` when they are not all equal."""
+    (None when variable / adaptive), gamma, cs, alpha, beta, alpha_u, eta, cfl, viscosity,
+    alpha_min), the scene's name, the particle mass of the first particle, the span of the
+    run and its start; `masses` (all the particles' masses): ``masses=per_dump`` when they
+    are not all equal; ``alphas=per_dump`` under a viscosity switch."""
     header = {"N": params["n"], "var_smoothlength": int(params["smoothing_length"] is None),
               "adap_timestep": int(params["timestep"] is None), "duration": float(duration),
               "box_width": params["width"], "dump_interval": float(dump_interval),
@@ -197,10 +209,14 @@ def run_header(params: dict, scene: str, mass: float, duration: float,
         header[key] = params[key]
     header["mass_rule"] = params["mass"]
     header["boundary"] = params["boundary"]
+    header["viscosity"] = params["viscosity"]
+    header["alpha_min"] = params["alpha_min"]
     if start_time != 0.0:
         header["start_time"] = float(start_time)
     if masses is not None and _unequal(masses):
         header["masses"] = "per_dump"
+    if params["viscosity"] != "fixed":
+        header["alphas"] = "per_dump"
     return header
 
 
@@ -269,7 +285,8 @@ class TsvWriter(_UnbufferedWriter):
     header line; `OutputError` names the path if it cannot. Use it as a context
     manager or call `close()`. `frames` counts the frames written. With
     ``masses=per_dump`` in the header every frame has a seventh line, the masses
-    (`write_frame`'s `m`, then required).
+    (`write_frame`'s `m`, then required), and with ``alphas=per_dump`` a line of
+    alpha after it (`write_frame`'s `alpha`, then required).
     """
 
     _what = "output file"
@@ -278,6 +295,7 @@ class TsvWriter(_UnbufferedWriter):
         line = format_header(header) + "\n"  # validate before touching the file
         self.n = int(header["N"])
         self.per_dump_masses = header.get("masses") == "per_dump"
+        self.per_dump_alpha = header.get("alphas") == "per_dump"
         self.frames = 0
         super().__init__(path)
         try:
@@ -286,15 +304,19 @@ class TsvWriter(_UnbufferedWriter):
             self.close()
             raise
 
-    def write_frame(self, x, rho, v, u, h, P, m=None) -> None:
-        """Append one frame: six arrays of N values (seven, m the last, with
-        ``masses=per_dump``; m is ignored otherwise), written with one write call."""
+    def write_frame(self, x, rho, v, u, h, P, m=None, alpha=None) -> None:
+        """Append one frame: six arrays of N values, then m with
+        ``masses=per_dump`` and alpha with ``alphas=per_dump`` (each ignored
+        otherwise), written with one write call."""
         rows = []
         names, arrays = FIELDS, (x, rho, v, u, h, P)
-        if self.per_dump_masses:
-            if m is None:
-                raise InvalidParameterError("write_frame: the header says masses=per_dump: m is required")
-            names, arrays = names + (MASS_FIELD,), arrays + (m,)
+        for per_dump, name, values, key in ((self.per_dump_masses, MASS_FIELD, m, "masses"),
+                                            (self.per_dump_alpha, ALPHA_FIELD, alpha, "alphas")):
+            if per_dump:
+                if values is None:
+                    raise InvalidParameterError(
+                        f"write_frame: the header says {key}=per_dump: {name} is required")
+                names, arrays = names + (name,), arrays + (values,)
         for name, values in zip(names, arrays):
             arr = np.asarray(values, dtype=np.float64)
             if arr.shape != (self.n,):
@@ -350,7 +372,9 @@ class TsvData:
     float where they parse, else str); `times` has one entry per frame; `x, rho,
     v, u, h, P` are read-only float arrays of shape (frames, N), and so is `m`,
     the masses: a frame's seventh line with ``masses=per_dump``, else every
-    particle the header's ``mass`` (1 without one, the original's). `energy` is the
+    particle the header's ``mass`` (1 without one, the original's); `alpha`, each
+    particle's alpha (a frame's line with ``alphas=per_dump``), is None for a run
+    without a viscosity switch. `energy` is the
     energy log (a dict of arrays as from `read_energy_log`) when it sits beside
     the file and has one row per frame, else None.
     """
@@ -366,6 +390,7 @@ class TsvData:
     P: np.ndarray
     energy: dict | None = field(default=None)
     m: np.ndarray | None = field(default=None)
+    alpha: np.ndarray | None = field(default=None)
 
     @property
     def n(self) -> int:
@@ -378,13 +403,16 @@ class TsvData:
         return self.x.shape[0]
 
     def frame(self, k: int) -> dict:
-        """Frame k (negative counts from the end) as a dict of t, the six fields and m."""
+        """Frame k (negative counts from the end) as a dict of t, the six fields, m
+        and (with a viscosity switch) alpha."""
         if not -self.n_frames <= k < self.n_frames:
             raise IndexError(f"frame {k} out of range for {self.n_frames} frames")
         out = {"t": float(self.times[k])}
         out.update((name, getattr(self, name)[k]) for name in FIELDS)
         if self.m is not None:
             out[MASS_FIELD] = self.m[k]
+        if self.alpha is not None:
+            out[ALPHA_FIELD] = self.alpha[k]
         return out
 
     def __repr__(self):
@@ -574,10 +602,13 @@ def read_tsv(path, allow_partial: bool = False) -> TsvData:
             raise _error(name, 1, "expected a header of key=value pairs, found an empty file")
         header = parse_header(first, name)
         n = header["N"]
-        masses = header.get("masses")
-        if masses is not None and masses != "per_dump":
-            raise _error(name, 1, f"expected masses=per_dump, found masses={masses!r}")
-        lines = FIELDS + ((MASS_FIELD,) if masses == "per_dump" else ())
+        lines = FIELDS
+        for key, line in (("masses", MASS_FIELD), ("alphas", ALPHA_FIELD)):
+            value = header.get(key)
+            if value is not None and value != "per_dump":
+                raise _error(name, 1, f"expected {key}=per_dump, found {key}={value!r}")
+            if value == "per_dump":
+                lines += (line,)
         if not first.endswith(b"\n"):
             raise _error(name, 1, "expected a newline after the header, found the end of the file (truncated?)")
         for lineno, raw in _read_lines(f, name, 2, lambda: held):
@@ -615,7 +646,7 @@ def read_tsv(path, allow_partial: bool = False) -> TsvData:
             )
         current = []
     if not frames:
-        count = "seven" if len(lines) == 7 else "six"
+        count = {6: "six", 7: "seven", 8: "eight"}[len(lines)]
         raise _error(name, last_lineno + 1, f"expected {count} lines of {n} numbers (a frame), found none")
 
     arrays = {}

@@ -39,6 +39,8 @@ INTEGRATORS = _names("integrators", reference.INTEGRATORS)
 KERNELS = _names("kernels", reference.KERNELS)
 MASS_RULES = _names("mass_rules", reference.MASS_RULES)
 BOUNDARIES = _names("boundaries", reference.BOUNDARIES)
+# The fallback keeps the package importable until the twin has its switches.
+VISCOSITIES = _names("viscosities", getattr(reference, "VISCOSITIES", ("fixed", "mm97", "cd10")))
 ENGINES = ("c", "python")
 
 
@@ -126,7 +128,10 @@ class Simulation:
     of `SPH -f b.tsv`.  `smoothing_length=None` means a per-particle h from
     h = eta m / rho, `timestep=None` the adaptive step; `alpha`, `beta`
     (viscosity), `alpha_u` (conductivity), `cfl` (timestep factor), `gamma`
-    (ideal gas), `cs` (isothermal sound speed).  `engine` is "c" (the
+    (ideal gas), `cs` (isothermal sound speed).  `viscosity` is one of
+    `VISCOSITIES`: "fixed" (one alpha everywhere) or a switch, "mm97" or
+    "cd10", with each particle's alpha in [`alpha_min`, `alpha`]
+    (docs/physics.md 7.2-7.4).  `engine` is "c" (the
     compiled engine) or "python" (the numpy twin in `sphpy.reference`).
     `kernel` is one of `KERNELS`; `mass` the mass rule of the scenes:
     "lattice" (each uniform state starts at its intended density: m = rho0
@@ -138,7 +143,8 @@ class Simulation:
     integrator's stable one) are issued as `UserWarning`.
 
     Field properties (`x`, `v`, `u`, `m`, `rho`, `h`, `P`, `c`, `omega`,
-    `dvdt`, `dudt`) are read-only arrays in position order.  With the C
+    `dvdt`, `dudt`, `alpha`, `dalphadt`) are read-only arrays in position
+    order (under "fixed", alpha is the parameter and dalphadt 0 everywhere).  With the C
     engine they are zero-copy views of the engine's memory that show the
     live state (they change as the simulation steps) and stay valid, keeping
     the engine alive, after the Simulation is closed or gone; copy them to
@@ -153,7 +159,8 @@ class Simulation:
                  cfl: float = 0.25, cs: float = 1.0, engine: str = "c",
                  kernel: str = "cubic_spline", mass: str = "lattice", amplitude: float = 1e-4,
                  dt_min: float = 1e-12, max_steps: int | None = None,
-                 max_order_changes: int | None = None):
+                 max_order_changes: int | None = None, viscosity: str = "fixed",
+                 alpha_min: float = 0.1):
         self.scene = _choice("scene", scene, SCENES)
         params = self._check(n=_count("n", n, 1), scene=scene, width=width, eos=eos,
                              gamma=gamma, integrator=integrator,
@@ -163,7 +170,8 @@ class Simulation:
                              engine=engine, kernel=kernel, mass=mass,
                              amplitude=amplitude, dt_min=dt_min,
                              max_steps=max_steps,
-                             max_order_changes=max_order_changes)
+                             max_order_changes=max_order_changes,
+                             viscosity=viscosity, alpha_min=alpha_min)
         self._start(None, params)
 
     @classmethod
@@ -188,11 +196,13 @@ class Simulation:
         """Continue the run of a TSV file (ours or the original's) from frame
         `frame` (default: the last complete one; a last frame cut short is
         dropped): its x, v, u, its masses (the header's ``mass`` when all
-        equal, else the ``masses=per_dump`` line) and its time t (from the
+        equal, else the ``masses=per_dump`` line), under a viscosity switch its
+        alpha (the ``alphas=per_dump`` line, which such a file must have;
+        clamped into the run's [alpha_min, alpha]) and its time t (from the
         energy log beside the file, else the header: `sphpy.read_tsv`), with
         the header's parameters (N, box_width, kernel, method, EOS, gamma, cs,
         alpha, beta, alpha_u, eta, cfl, smoothlength, timestep, mass_rule,
-        boundary) unless `overrides` gives others (any constructor keyword but
+        boundary, viscosity, alpha_min) unless `overrides` gives others (any constructor keyword but
         scene, n, amplitude and mass; engine="c" or "python").  The scene
         stays the header's `init` (a name only: the state is the frame's), so
         the header of a continued run says what it began as, with start_time
@@ -215,6 +225,10 @@ class Simulation:
             raise InvalidParameterError(
                 f"{data.path}: unknown scene init={scene!r} (known: {', '.join(SCENES)}, custom)")
         params = _header_params(header, data.path)
+        if params["viscosity"] != "fixed" and data.alpha is None:
+            raise InvalidParameterError(
+                f"{data.path}: viscosity={params['viscosity']} without alphas=per_dump: the "
+                "file holds no alpha to restart from")
         params.update(overrides)
         boundary = params.pop("boundary", None) or (
             "walls" if scene == "custom" else reference.SCENE_BOUNDARY[scene])
@@ -225,8 +239,10 @@ class Simulation:
                 "per frame beside it, and no dump_interval in the header")
         self = cls.__new__(cls)
         self.scene = scene
+        alpha = None if data.alpha is None else data.alpha[frame]
         self._from_arrays(data.x[frame], data.v[frame], data.u[frame], data.m[frame],
-                          params.pop("width"), boundary, params, restart=(data.h[frame], t))
+                          params.pop("width"), boundary, params,
+                          restart=(data.h[frame], t, alpha))
         return self
 
     def _from_arrays(self, x, v, u, m, width, boundary, params, restart=None):
@@ -260,8 +276,13 @@ class Simulation:
                integrator="rk2", smoothing_length=None, timestep=None, alpha=1.0, beta=2.0,
                alpha_u=1.0, eta=1.3, cfl=0.25, cs=1.0, engine="c",
                kernel="cubic_spline", mass="lattice", amplitude=1e-4, dt_min=1e-12,
-               max_steps=None, max_order_changes=None):
+               max_steps=None, max_order_changes=None, viscosity="fixed", alpha_min=0.1):
         width = _number("width", width, 0.0, low_open=True)
+        alpha = _number("alpha", alpha, 0.0)
+        viscosity = _choice("viscosity", viscosity, VISCOSITIES)
+        # Under "fixed" alpha_min is not used, and alpha may be below it.
+        alpha_min = _number("alpha_min", alpha_min, 0.0,
+                            high=None if viscosity == "fixed" else alpha)
         kernel = _choice("kernel", kernel, KERNELS)
         if boundary is None:
             boundary = reference.SCENE_BOUNDARY[scene]
@@ -276,7 +297,8 @@ class Simulation:
             smoothing_length=_number("smoothing_length", smoothing_length, 0.0,
                                      low_open=True, high=h_cap, optional=True),
             timestep=_number("timestep", timestep, 0.0, low_open=True, optional=True),
-            alpha=_number("alpha", alpha, 0.0), beta=_number("beta", beta, 0.0),
+            alpha=alpha, viscosity=viscosity, alpha_min=alpha_min,
+            beta=_number("beta", beta, 0.0),
             alpha_u=_number("alpha_u", alpha_u, 0.0),
             eta=_number("eta", eta, 0.0, low_open=True),
             cfl=_number("cfl", cfl, 0.0, low_open=True),
@@ -306,6 +328,9 @@ class Simulation:
             for key in ("max_steps", "max_order_changes"):
                 if engine_params.pop(key) is not None:
                     raise InvalidParameterError(f"{key} is not supported by engine='python'")
+            if engine_params["viscosity"] == "fixed":
+                # The twin's defaults; alpha_min is not used under "fixed".
+                del engine_params["viscosity"], engine_params["alpha_min"]
             try:
                 mass, amplitude = engine_params.pop("mass"), engine_params.pop("amplitude")
                 if arrays is None:
@@ -401,6 +426,8 @@ class Simulation:
                     _field("P", "Pressure"), _field("c", "Sound speed"))
     omega, dvdt, dudt = (_field("omega", "Grad-h term Omega"), _field("dvdt", "dv/dt"),
                          _field("dudt", "du/dt"))
+    alpha, dalphadt = (_field("alpha", "Viscosity alpha (docs/physics.md 7.2)"),
+                       _field("dalphadt", "d alpha/dt"))
     del _field
 
     def energy(self) -> tuple[float, float, float]:
@@ -536,11 +563,18 @@ class Simulation:
                 writer.close()
 
 
-def _restart_twin(engine, h, t):
+def _restart_twin(engine, h, t, alpha):
     """The twin at time t, evaluated again with its h solve started from h
-    (where finite and > 0, capped at L/R), as csrc/sph_sim.c
+    (where finite and > 0, capped at L/R) and under a viscosity switch with
+    the file's alpha (None: the twin's start, alpha_max), as csrc/sph_sim.c
     sph_sim_alloc_restart does."""
     h = np.asarray(h, dtype=np.float64)
+    if alpha is not None and getattr(engine, "viscosity", "fixed") != "fixed":
+        alpha = np.asarray(alpha, dtype=np.float64)
+        if not np.all(np.isfinite(alpha)):
+            i = _first(~np.isfinite(alpha))
+            raise InvalidParameterError(f"invalid alpha (finite): {_show(alpha[i])} at particle {i}")
+        engine.alpha[:] = np.clip(alpha, engine.alpha_min, engine.alpha_max)
     if engine.smoothing_length is None:
         cap = engine.width / engine.kernel.support
         good = np.isfinite(h) & (h > 0)
@@ -571,7 +605,8 @@ def _header_params(header, path):
                   cfl=get("cfl", 0.25),
                   smoothing_length=header["smoothlength"] if fixed_h else None,
                   timestep=header["timestep"] if fixed_dt else None,
-                  mass=get("mass_rule", "lattice"))
+                  mass=get("mass_rule", "lattice"), viscosity=get("viscosity", "fixed"),
+                  alpha_min=get("alpha_min", 0.1))
     if "boundary" in header:
         params["boundary"] = header["boundary"]
     return params
@@ -591,7 +626,8 @@ class _PythonOutput:
 
     def write(self):
         s = self._sim
-        self._tsv.write_frame(s.x, s.rho, s.v, s.u, s.h, s.P, s.m)
+        self._tsv.write_frame(s.x, s.rho, s.v, s.u, s.h, s.P, s.m,
+                              s.alpha if self._tsv.per_dump_alpha else None)
         self._ev.write_row(s.t, s.steps, s.dt_last, *s.energy(), s.momentum())
 
     def close(self):
