@@ -97,7 +97,7 @@ def case(scene, n, **kw):
     c = dict(scene=scene, n=int(n), width=1.0, until=1.0, eos="ideal", gamma=5 / 3,
              integrator="rk2", cfl=0.25, alpha=1.0, beta=2.0, alpha_u=1.0, eta=1.3,
              cs=1.0, engine="c", kernel="cubic_spline", mass="lattice", every_step=False,
-             max_steps_factor=None, repeat_for=0.0)
+             max_steps_factor=None, repeat_for=0.0, viscosity="fixed", alpha_min=0.1)
     c.update(SCENE_DEFAULTS.get(scene, {}))
     c.update(kw)
     return c
@@ -109,6 +109,10 @@ def simulation(c):
               integrator=c["integrator"], cfl=c["cfl"], alpha=c["alpha"], beta=c["beta"],
               alpha_u=c["alpha_u"], eta=c["eta"], cs=c["cs"], engine=c["engine"],
               kernel=c["kernel"], mass=c["mass"])
+    # Only a switch is passed on, so that fixed-alpha cases of either engine
+    # are built exactly as before the switches.
+    if c.get("viscosity", "fixed") != "fixed":
+        kw.update(viscosity=c["viscosity"], alpha_min=c["alpha_min"])
     if c.get("max_steps_factor") and c["engine"] == "c":
         kw["max_steps"] = max_steps(c)
     with warnings.catch_warnings():
@@ -873,3 +877,101 @@ def binary_density_timing(binary):
                     variable=table[:, 2].tolist(), engine="binary")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+# --------------------------------------------------------------------------- switches
+#
+# The measurements of the leapfrog and viscosity-switch issue (docs/physics.md
+# 7.2-7.4, 11.3-11.4): Sod for every integrator x switch, the damping of a
+# linear sound wave, and a search for the best configuration.  Run them with
+# scripts/switch_study.py (one thread: OMP_NUM_THREADS=1).
+
+#: The adaptive timestep factor of each integrator in these studies: 0.25 (the
+#: default) where it is stable, euler's largest stable factor (0.05,
+#: figures/stability_cfl.png) otherwise.
+STUDY_CFL = {"euler": 0.05, "rk2": 0.25, "leapfrog": 0.25}
+
+
+def sod_case(n, integrator="rk2", viscosity="fixed", kernel="cubic_spline", eta=1.2,
+             mass="lattice", repeat_for=0.0):
+    """Sod, gamma 1.4, ideal gas, t = 0.2, with the studies' timestep factor."""
+    return case("shock_tube", n, gamma=1.4, integrator=integrator, viscosity=viscosity,
+                kernel=kernel, eta=eta, mass=mass, cfl=STUDY_CFL[integrator],
+                repeat_for=repeat_for)
+
+
+def _sod_summary(r):
+    c = r["case"]
+    return dict(n=c["n"], integrator=c["integrator"], viscosity=c["viscosity"],
+                kernel=c["kernel"], eta=c["eta"], mass=c["mass"], status=r["status"],
+                l1=r.get("l1", math.nan), blip=r.get("blip", math.nan),
+                wall_time=r["wall_time"], steps=r.get("steps"))
+
+
+def sod_switch_table(ns=(450, 1800), integrators=None, viscosities=None, repeat_for=1.0,
+                     **kw):
+    """L1 of rho over |x| < 0.4, the contact blip and the median wall time of Sod
+    for every integrator x viscosity (each run repeated for `repeat_for` s)."""
+    integrators = integrators or tuple(INTEGRATORS)
+    viscosities = viscosities or tuple(sphpy.simulation.VISCOSITIES)
+    return [_sod_summary(run_case(sod_case(n, i, v, repeat_for=repeat_for, **kw)))
+            for n in ns for i in integrators for v in viscosities]
+
+
+def wave_amplitude(x, v, width):
+    """The amplitude of v's Fourier mode k = 2 pi / L: the projection of v on
+    sin k x and cos k x (the particles sample the box nearly evenly: their
+    spacing departs from L/N by the wave's relative amplitude A)."""
+    k = 2.0 * math.pi / width
+    x, v = np.asarray(x), np.asarray(v)
+    return float(np.hypot(2.0 * np.mean(v * np.sin(k * x)), 2.0 * np.mean(v * np.cos(k * x))))
+
+
+def sound_wave_damping(viscosity, integrator, n=128, amplitude=1e-4, alpha=1.0, beta=2.0,
+                       periods=(3, 8), **kw):
+    """The relative amplitude lost per period by the linear sound wave (ideal gas,
+    periodic): the v amplitude (`wave_amplitude`) at periods[0] periods, once
+    a switch has decayed from its start at alpha_max (its time scale is 10 h/c,
+    about 0.1 of a period at N = 128), and at periods[1];
+    loss = 1 - (A1 / A0)^(1 / (periods[1] - periods[0]))."""
+    sim = sphpy.Simulation("sound_wave", n=n, eos="ideal", integrator=integrator,
+                           viscosity=viscosity, alpha=alpha, beta=beta,
+                           amplitude=amplitude, **kw)
+    period = sim.width / math.sqrt(sim.params["gamma"])   # L / c with rho0 = P0 = 1
+    t0 = time.perf_counter()
+    sim.run(periods[0] * period, progress=False)
+    a0, alpha0 = wave_amplitude(sim.x, sim.v, sim.width), float(np.mean(sim.alpha))
+    sim.run(periods[1] * period, progress=False)
+    a1 = wave_amplitude(sim.x, sim.v, sim.width)
+    return dict(viscosity=viscosity, integrator=integrator, n=n,
+                loss_per_period=1.0 - (a1 / a0) ** (1.0 / (periods[1] - periods[0])),
+                amplitude=(a0, a1), mean_alpha=(alpha0, float(np.mean(sim.alpha))),
+                wall_time=time.perf_counter() - t0)
+
+
+def best_configuration_search(ns=(450, 1800), kernels=None, etas=(1.0, 1.1, 1.2, 1.3),
+                              masses=("lattice", "spacing"), integrators=("rk2", "leapfrog"),
+                              viscosities=None, repeat_for=0.3):
+    """Sod L1 and wall time over kernel x eta x mass rule x integrator x viscosity at
+    each N, sorted by the L1 at the largest N (failed runs last)."""
+    kernels = kernels or KERNEL_NAMES
+    viscosities = viscosities or tuple(sphpy.simulation.VISCOSITIES)
+    rows = []
+    for kernel in kernels:
+        for eta in etas:
+            for mass in masses:
+                for integrator in integrators:
+                    for viscosity in viscosities:
+                        row = dict(kernel=kernel, eta=eta, mass=mass, integrator=integrator,
+                                   viscosity=viscosity)
+                        try:
+                            for n in ns:
+                                r = _sod_summary(run_case(sod_case(
+                                    n, integrator, viscosity, kernel=kernel, eta=eta,
+                                    mass=mass, repeat_for=repeat_for)))
+                                row[f"l1_{n}"], row[f"wall_time_{n}"] = r["l1"], r["wall_time"]
+                        except sphpy.InvalidParameterError:
+                            continue  # an eta at or below the kernel's sigma w(0)
+                        rows.append(row)
+    last = f"l1_{ns[-1]}"
+    return sorted(rows, key=lambda r: (not math.isfinite(r[last]), r[last]))

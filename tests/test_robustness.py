@@ -49,6 +49,9 @@ BAD = [
     (["--alpha", "-1"], {"binary": "alpha", "sphpy": "--alpha"}),
     (["--beta", "-1"], {"binary": "beta", "sphpy": "--beta"}),
     (["--alpha-u", "-1"], {"binary": "alpha_u", "sphpy": "--alpha-u"}),
+    (["--viscosity", "nope"], "--viscosity"), (["--alpha-min", "x"], "--alpha-min"),
+    (["--alpha-min", "-1"], {"binary": "alpha_min", "sphpy": "--alpha-min"}),
+    (["--viscosity", "mm97", "--alpha-min", "2"], {"binary": "alpha_min", "sphpy": "--alpha-min"}),
     (["-t", "1e300", "-d", "1e-10"], ("-t", "-d")),  # more than 1e8 dumps
     # sphpy's long forms of the binary's short options: named as typed.
     (["--init", "foo"], {"binary": None, "sphpy": "--init"}),

@@ -1,0 +1,57 @@
+#!/usr/bin/env python3
+"""The measurements of the leapfrog and viscosity-switch issue, printed as
+tables (sphpy/studies.py: sod_switch_table, sound_wave_damping,
+best_configuration_search).  Run with one thread for timings:
+
+    OMP_NUM_THREADS=1 .venv/bin/python scripts/switch_study.py [sod] [wave] [search]
+
+(all three without arguments; the search takes a few minutes).
+"""
+import sys
+
+from sphpy import studies
+from sphpy.simulation import VISCOSITIES
+
+
+def sod():
+    rows = studies.sod_switch_table()
+    print("Sod gamma 1.4, t = 0.2, cubic spline, eta 1.2, lattice masses")
+    print(f"{'N':>5} {'integrator':>9} {'viscosity':>9} {'L1(rho)':>10} {'blip':>9} "
+          f"{'wall s':>8} {'steps':>6}")
+    for r in rows:
+        print(f"{r['n']:>5} {r['integrator']:>9} {r['viscosity']:>9} {r['l1']:>10.4e} "
+              f"{r['blip']:>9.3e} {r['wall_time']:>8.4f} {r['steps']:>6}")
+    by = {(r["n"], r["integrator"], r["viscosity"]): r for r in rows}
+    for (n, integrator, viscosity), r in by.items():
+        if integrator == "leapfrog":
+            ref = by[(n, "rk2", viscosity)]
+            print(f"N = {n} {viscosity}: leapfrog/rk2 L1 {r['l1'] / ref['l1']:.3f}, "
+                  f"wall time {r['wall_time'] / ref['wall_time']:.3f}")
+
+
+def wave():
+    print("sound wave, N = 128, A = 1e-4, beta 2, alpha_max 1, ideal gas (gamma 5/3), "
+          "amplitude lost per period between periods 3 and 8")
+    for integrator in ("rk2", "leapfrog"):
+        fixed = None
+        for viscosity in VISCOSITIES:
+            r = studies.sound_wave_damping(viscosity, integrator)
+            fixed = fixed or r["loss_per_period"]
+            print(f"{integrator:>9} {viscosity:>6}: loss/period {r['loss_per_period']:.3e} "
+                  f"(fixed / this {fixed / r['loss_per_period']:6.2f}), mean alpha "
+                  f"{r['mean_alpha'][0]:.4f} -> {r['mean_alpha'][1]:.4f}, "
+                  f"{r['wall_time']:.2f} s")
+
+
+def search():
+    rows = studies.best_configuration_search()
+    print("best configurations (Sod, sorted by L1 at N = 1800)")
+    for r in rows[:15]:
+        print(f"{r['kernel']:>13} eta {r['eta']:.1f} {r['mass']:>8} {r['integrator']:>9} "
+              f"{r['viscosity']:>6}: L1 {r['l1_450']:.3e} {r['l1_1800']:.3e}  wall "
+              f"{r['wall_time_450']:.4f} {r['wall_time_1800']:.4f} s")
+
+
+if __name__ == "__main__":
+    for name in sys.argv[1:] or ("sod", "wave", "search"):
+        {"sod": sod, "wave": wave, "search": search}[name]()
