@@ -908,14 +908,21 @@ def _sod_summary(r):
                 wall_time=r["wall_time"], steps=r.get("steps"))
 
 
-def sod_switch_table(ns=(450, 1800), integrators=None, viscosities=None, repeat_for=1.0,
-                     **kw):
-    """L1 of rho over |x| < 0.4, the contact blip and the median wall time of Sod
-    for every integrator x viscosity (each run repeated for `repeat_for` s)."""
+def sod_switch_table(ns=(450, 1800), integrators=None, viscosities=None, rounds=3, **kw):
+    """L1 of rho over |x| < 0.4, the contact blip and the wall time of Sod for
+    every integrator x viscosity: `rounds` interleaved rounds of one run of each
+    configuration (so that a change in the machine's load falls on all alike),
+    the median wall time of each."""
     integrators = integrators or tuple(INTEGRATORS)
     viscosities = viscosities or tuple(sphpy.simulation.VISCOSITIES)
-    return [_sod_summary(run_case(sod_case(n, i, v, repeat_for=repeat_for, **kw)))
-            for n in ns for i in integrators for v in viscosities]
+    cases = [sod_case(n, i, v, **kw) for n in ns for i in integrators for v in viscosities]
+    runs = [[run_case(c) for c in cases] for _ in range(rounds)]
+    rows = []
+    for k in range(len(cases)):
+        row = _sod_summary(runs[0][k])
+        row["wall_time"] = float(np.median([r[k]["wall_time"] for r in runs]))
+        rows.append(row)
+    return rows
 
 
 def wave_amplitude(x, v, width):
