@@ -45,9 +45,12 @@ sanitize: | build
 	./build/sanitize/SPH -N 90 -e ideal -t 0.02 -q -f build/sanitize/run.tsv
 	./build/sanitize/SPH -i sound_wave -N 64 -e ideal -m leapfrog -k wendland_c2 --eta 1 -t 0.05 -q -f build/sanitize/wave.tsv
 	./build/sanitize/SPH --restart build/sanitize/run.tsv -t 0.03 -q -f build/sanitize/restart.tsv
+	./build/sanitize/SPH -N 90 -e ideal -m leapfrog --viscosity cd10 -t 0.02 -q -f build/sanitize/cd10.tsv
+	./build/sanitize/SPH --restart build/sanitize/cd10.tsv -t 0.03 -m rk2 --viscosity mm97 -q -f build/sanitize/mm97.tsv
 	head -c 20000 build/sanitize/run.tsv > build/sanitize/cut.tsv
 	./build/sanitize/SPH --restart build/sanitize/cut.tsv -t 0.03 -q -f build/sanitize/restart.tsv
 	OMP_NUM_THREADS=2 ./build/sanitize/SPH -N 19998 -e ideal -t 0.0002 -d 0.0001 -q -f build/sanitize/threads.tsv
+	OMP_NUM_THREADS=2 ./build/sanitize/SPH -N 19998 -e ideal --viscosity cd10 -t 0.0002 -d 0.0001 -q -f build/sanitize/threads_cd10.tsv
 	./build/sanitize/SPH -N 90 -e ideal -h 0.01 -t 0.2 -q -f build/sanitize/blowup.tsv; test $$? -eq 3
 	./build/sanitize/SPH -N 2 -i uniform -q -f build/sanitize/fail.tsv; test $$? -eq 3
 

@@ -355,6 +355,74 @@ static void host_handler(const char *reason, const char *file, int line,
   (void)reason, (void)file, (void)line, (void)gsl_errno;
 }
 
+/* The viscosity switches (docs/physics.md 7.2-7.4): their names, their
+ * parameters' checks, the memory they add, the alpha fields and a run. */
+static void test_switches(void) {
+  gsl_test(strcmp(sph_registry_name(SPH_REGISTRY_VISCOSITIES, 2), "cd10") != 0 ||
+               sph_registry_name(SPH_REGISTRY_VISCOSITIES, 3) != NULL,
+           "registry: fixed, mm97, cd10");
+  sph_sim *sim;
+  sph_params par = defaults("uniform", 20);
+  strcpy(par.viscosity, "nope");
+  EXPECT_ERROR(sph_sim_alloc(&sim, &par, &err), GSL_EINVAL, "unknown viscosity");
+  gsl_test(strstr(err.message, "viscosity") == NULL, "the message names viscosity");
+  par = defaults("uniform", 20);
+  par.alpha_min = -0.5;
+  EXPECT_ERROR(sph_sim_alloc(&sim, &par, &err), GSL_EINVAL, "alpha_min < 0");
+  gsl_test(strstr(err.message, "alpha_min") == NULL, "the message names alpha_min");
+  strcpy(par.viscosity, "mm97");
+  par.alpha_min = 2.0; /* > alpha = 1 */
+  EXPECT_ERROR(sph_sim_alloc(&sim, &par, &err), GSL_EINVAL, "alpha_min > alpha");
+  par.alpha_min = NAN;
+  EXPECT_ERROR(sph_sim_alloc(&sim, &par, &err), GSL_EINVAL, "alpha_min = nan");
+
+  /* fixed: 18 arrays of 8 bytes, nothing for alpha; a switch: 6 more. */
+  par = defaults("uniform", 1000000);
+  const double fixed = sph_sim_memory(&par) / 1e6;
+  strcpy(par.viscosity, "cd10");
+  const double switched = sph_sim_memory(&par) / 1e6;
+  gsl_test(!(fixed >= 144.0 && fixed < 144.1), "fixed: 144 bytes per particle (%g)", fixed);
+  gsl_test(!(switched - fixed > 47.9 && switched - fixed < 48.1),
+           "a switch: 48 more (%g)", switched - fixed);
+
+  /* Under fixed the alpha fields read as alpha and 0; under a switch alpha
+   * starts at alpha_max and stays in [alpha_min, alpha_max]. */
+  par = defaults("shock_tube", 90);
+  strcpy(par.eos, "ideal");
+  par.alpha = 0.8;
+  sph_sim_alloc(&sim, &par, &err);
+  const double *alpha = sph_sim_field(sim, SPH_FIELD_ALPHA),
+               *rate = sph_sim_field(sim, SPH_FIELD_DALPHADT);
+  gsl_test(alpha == NULL || alpha[0] != 0.8 || alpha[89] != 0.8 || rate[45] != 0.0,
+           "fixed: alpha = 0.8 and d alpha/dt = 0 everywhere");
+  sph_sim_free(sim);
+  for (int v = 1; v <= 2; v++) {
+    strcpy(par.viscosity, sph_registry_name(SPH_REGISTRY_VISCOSITIES, (size_t)v));
+    par.alpha_min = 0.2;
+    gsl_test(sph_sim_alloc(&sim, &par, &err), "%s: alloc", par.viscosity);
+    alpha = sph_sim_field(sim, SPH_FIELD_ALPHA);
+    gsl_test(alpha[0] != 0.8, "%s: alpha starts at alpha_max", par.viscosity);
+    gsl_test(sph_sim_advance(sim, 0.05), "%s: a run", par.viscosity);
+    int inside = 1, moved = 0;
+    for (size_t a = 0; a < 90; a++) {
+      inside &= alpha[a] >= 0.2 && alpha[a] <= 0.8;
+      moved |= alpha[a] < 0.8;
+    }
+    gsl_test(!inside || !moved, "%s: alpha in [0.2, 0.8], and moved", par.viscosity);
+    sph_sim_free(sim);
+  }
+
+  /* A restart's alpha must be finite. */
+  double x[3] = {-0.1, 0.0, 0.1}, v[3] = {0}, u[3] = {1, 1, 1}, m[3] = {0.1, 0.1, 0.1},
+         a[3] = {0.5, NAN, 0.5};
+  par = defaults("uniform", 3);
+  strcpy(par.viscosity, "mm97");
+  par.smoothing_length = 0.1;
+  EXPECT_ERROR(sph_sim_alloc_restart(&sim, &par, x, v, u, m, NULL, a, 0.0, &err),
+               GSL_EINVAL, "restart: a non-finite alpha");
+  gsl_test(strstr(err.message, "alpha") == NULL, "the message names alpha");
+}
+
 int main(void) {
   gsl_set_error_handler(host_handler);
   gsl_test(sph_error_gsl_handler_off() != host_handler,
@@ -368,5 +436,6 @@ int main(void) {
   test_records_apart();
   test_dumps();
   test_energy_path();
+  test_switches();
   return gsl_test_summary();
 }
