@@ -158,6 +158,21 @@ def test_alpha_line(run_binary, tmp_path, viscosity):
     np.testing.assert_array_equal(data.frame(-1)["alpha"], sim.alpha)
 
 
+def test_sphpy_run_takes_the_switch_options(run_binary, tmp_path):
+    """`sphpy run --viscosity --alpha-min` writes the binary's bytes (restart too)."""
+    from sphpy import cli
+    args = ["-N", "45", "-e", "ideal", "-t", "0.02", "-q", "--viscosity", "cd10",
+            "--alpha-min", "0.25"]
+    assert run_binary("-f", "a.tsv", *args).returncode == 0
+    assert cli.main(["run", "-f", str(tmp_path / "b.tsv"), *args]) == 0
+    assert (tmp_path / "b.tsv").read_bytes() == (tmp_path / "a.tsv").read_bytes()
+    more = ["-t", "0.03", "-q", "--viscosity", "mm97"]
+    assert run_binary("-f", "c.tsv", "--restart", "a.tsv", *more).returncode == 0
+    assert cli.main(["run", "-f", str(tmp_path / "d.tsv"), "--restart", str(tmp_path / "a.tsv"),
+                     *more]) == 0
+    assert (tmp_path / "d.tsv").read_bytes() == (tmp_path / "c.tsv").read_bytes()
+
+
 @pytest.mark.parametrize("masses", [False, True])
 def test_python_writer_writes_the_c_writer_s_bytes(tmp_path, masses):
     """sphpy.io.TsvWriter (the twin's writer) against csrc/sph_output.c for the
