@@ -14,19 +14,23 @@ from sphpy.simulation import VISCOSITIES
 
 
 def sod():
-    rows = studies.sod_switch_table()
-    print("Sod gamma 1.4, t = 0.2, cubic spline, eta 1.2, lattice masses")
+    # rk2 and leapfrog timed over 5 interleaved rounds; euler (cfl 0.05, 5x the steps)
+    # once.
+    rows = studies.sod_switch_table(integrators=("rk2", "leapfrog"), rounds=5)
+    rows += studies.sod_switch_table(integrators=("euler",), rounds=1)
+    print("Sod gamma 1.4, t = 0.2, cubic spline, eta 1.2, lattice masses (medians)")
     print(f"{'N':>5} {'integrator':>9} {'viscosity':>9} {'L1(rho)':>10} {'blip':>9} "
-          f"{'wall s':>8} {'steps':>6}")
+          f"{'wall s':>8} {'cpu s':>8} {'steps':>6}")
     for r in rows:
         print(f"{r['n']:>5} {r['integrator']:>9} {r['viscosity']:>9} {r['l1']:>10.4e} "
-              f"{r['blip']:>9.3e} {r['wall_time']:>8.4f} {r['steps']:>6}")
+              f"{r['blip']:>9.3e} {r['wall_time']:>8.4f} {r['cpu_time']:>8.4f} {r['steps']:>6}")
     by = {(r["n"], r["integrator"], r["viscosity"]): r for r in rows}
     for (n, integrator, viscosity), r in by.items():
         if integrator == "leapfrog":
             ref = by[(n, "rk2", viscosity)]
             print(f"N = {n} {viscosity}: leapfrog/rk2 L1 {r['l1'] / ref['l1']:.3f}, "
-                  f"wall time {r['wall_time'] / ref['wall_time']:.3f}")
+                  f"wall time {r['wall_time'] / ref['wall_time']:.3f}, "
+                  f"cpu time {r['cpu_time'] / ref['cpu_time']:.3f}")
 
 
 def wave():

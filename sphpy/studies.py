@@ -271,7 +271,7 @@ def run_case(c, keep_state=False, series=0):
 
 def _run_once(c, keep_state, series):
     out = dict(case=dict(c), status="completed", error=None)
-    t0 = time.perf_counter()
+    t0, cpu0 = time.perf_counter(), time.process_time()
     try:
         sim = simulation(c)
     except sphpy.NumericalError as e:  # pragma: no cover - no scene fails at t = 0
@@ -302,6 +302,7 @@ def _run_once(c, keep_state, series):
     except Exception as e:  # a crash: a bug, reported as such (tests check it never happens)
         out.update(status="crash", error=dict(cls=type(e).__name__, message=str(e)))
     out["wall_time"] = time.perf_counter() - t0
+    out["cpu_time"] = time.process_time() - cpu0  # less sensitive to a shared machine's load
     state = _state(sim)
     out.update(t=sim.t, steps=sim.steps, order_changes=sim.order_changes,
                state_finite=_finite(state), energy_error=energy_err)
@@ -905,14 +906,15 @@ def _sod_summary(r):
     return dict(n=c["n"], integrator=c["integrator"], viscosity=c["viscosity"],
                 kernel=c["kernel"], eta=c["eta"], mass=c["mass"], status=r["status"],
                 l1=r.get("l1", math.nan), blip=r.get("blip", math.nan),
-                wall_time=r["wall_time"], steps=r.get("steps"))
+                wall_time=r["wall_time"], cpu_time=r.get("cpu_time", math.nan),
+                steps=r.get("steps"))
 
 
 def sod_switch_table(ns=(450, 1800), integrators=None, viscosities=None, rounds=3, **kw):
     """L1 of rho over |x| < 0.4, the contact blip and the wall time of Sod for
     every integrator x viscosity: `rounds` interleaved rounds of one run of each
     configuration (so that a change in the machine's load falls on all alike),
-    the median wall time of each."""
+    the median wall and CPU time of each."""
     integrators = integrators or tuple(INTEGRATORS)
     viscosities = viscosities or tuple(sphpy.simulation.VISCOSITIES)
     cases = [sod_case(n, i, v, **kw) for n in ns for i in integrators for v in viscosities]
@@ -920,7 +922,8 @@ def sod_switch_table(ns=(450, 1800), integrators=None, viscosities=None, rounds=
     rows = []
     for k in range(len(cases)):
         row = _sod_summary(runs[0][k])
-        row["wall_time"] = float(np.median([r[k]["wall_time"] for r in runs]))
+        for key in ("wall_time", "cpu_time"):
+            row[key] = float(np.median([r[k][key] for r in runs]))
         rows.append(row)
     return rows
 

@@ -409,3 +409,20 @@ def test_threads_give_bit_identical_results_with_cd10(tmp_path):
         assert int(result.stdout) == threads  # the tuner probes both counts at the start
         results[threads] = np.load(out)
     np.testing.assert_array_equal(results[1], results[2])
+
+
+@pytest.mark.parametrize("integrator", ["rk2", "leapfrog"])
+def test_a_switch_damps_the_sound_wave_less(integrator):
+    """Issue 13: N = 128, A = 1e-4, beta 2, alpha_max 1, ideal gas; the v
+    amplitude lost per period (periods 3 to 8, sphpy.studies.sound_wave_damping)
+    is at least 5 times smaller with a switch than with fixed alpha.  Measured:
+    rk2 4.06e-2 (fixed), 4.26e-3 (mm97), 4.38e-3 (cd10): 9.5 and 9.3 times;
+    leapfrog 4.09e-2, 4.86e-3, 4.85e-3: 8.4 times; alpha has decayed to
+    alpha_min (mean 0.1000) by period 3."""
+    from sphpy.studies import sound_wave_damping
+    fixed = sound_wave_damping("fixed", integrator)["loss_per_period"]
+    assert 0.03 < fixed < 0.05  # the viscosity's damping, ~alpha c h k^2 per unit time
+    for viscosity in SWITCHES:
+        r = sound_wave_damping(viscosity, integrator)
+        assert 5 * r["loss_per_period"] <= fixed, (viscosity, r)
+        assert r["mean_alpha"][0] < 0.101
