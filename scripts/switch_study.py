@@ -48,12 +48,17 @@ def wave():
 
 
 def search():
-    rows = studies.best_configuration_search()
-    print("best configurations (Sod, sorted by L1 at N = 1800)")
-    for r in rows[:15]:
+    result = studies.best_configuration_search()
+    print("search, stage 1 (leapfrog, N = 450), the best 12 of", len(result["first"]))
+    for r in result["first"][:12]:
+        print(f"{r['kernel']:>13} eta {r['eta']:.1f} {r['mass']:>8} {r['viscosity']:>6}: "
+              f"L1 {r['l1']:.3e}")
+    print("stage 2: Sod L1 at N = 450, 1800 and wall / cpu time (medians of 3)")
+    for r in result["best"]:
         print(f"{r['kernel']:>13} eta {r['eta']:.1f} {r['mass']:>8} {r['integrator']:>9} "
               f"{r['viscosity']:>6}: L1 {r['l1_450']:.3e} {r['l1_1800']:.3e}  wall "
-              f"{r['wall_time_450']:.4f} {r['wall_time_1800']:.4f} s")
+              f"{r['wall_time_450']:.4f} {r['wall_time_1800']:.4f} s  cpu "
+              f"{r['cpu_time_450']:.4f} {r['cpu_time_1800']:.4f} s")
 
 
 if __name__ == "__main__":

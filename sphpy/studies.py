@@ -960,28 +960,41 @@ def sound_wave_damping(viscosity, integrator, n=128, amplitude=1e-4, alpha=1.0, 
 
 
 def best_configuration_search(ns=(450, 1800), kernels=None, etas=(1.0, 1.1, 1.2, 1.3),
-                              masses=("lattice", "spacing"), integrators=("rk2", "leapfrog"),
-                              viscosities=None, repeat_for=0.3):
-    """Sod L1 and wall time over kernel x eta x mass rule x integrator x viscosity at
-    each N, sorted by the L1 at the largest N (failed runs last)."""
+                              masses=("lattice", "spacing"), viscosities=None, keep=8,
+                              rounds=3):
+    """A search for the configuration with the smallest Sod L1: every kernel x eta
+    x mass rule x viscosity with leapfrog at ns[0] (leapfrog's L1 is rk2's within
+    2% at half the evaluations, `sod_switch_table`); the `keep` best of those
+    again at every N with rk2 and leapfrog, timed over `rounds` interleaved
+    rounds.  Rows sorted by the L1 at the largest N; etas at or below a kernel's
+    sigma w(0) (no h solve) are left out."""
     kernels = kernels or KERNEL_NAMES
     viscosities = viscosities or tuple(sphpy.simulation.VISCOSITIES)
-    rows = []
+    first = []
     for kernel in kernels:
         for eta in etas:
             for mass in masses:
-                for integrator in integrators:
-                    for viscosity in viscosities:
-                        row = dict(kernel=kernel, eta=eta, mass=mass, integrator=integrator,
-                                   viscosity=viscosity)
-                        try:
-                            for n in ns:
-                                r = _sod_summary(run_case(sod_case(
-                                    n, integrator, viscosity, kernel=kernel, eta=eta,
-                                    mass=mass, repeat_for=repeat_for)))
-                                row[f"l1_{n}"], row[f"wall_time_{n}"] = r["l1"], r["wall_time"]
-                        except sphpy.InvalidParameterError:
-                            continue  # an eta at or below the kernel's sigma w(0)
-                        rows.append(row)
+                for viscosity in viscosities:
+                    try:
+                        r = run_case(sod_case(ns[0], "leapfrog", viscosity, kernel=kernel,
+                                              eta=eta, mass=mass))
+                    except sphpy.InvalidParameterError:
+                        continue  # an eta at or below the kernel's sigma w(0)
+                    first.append(_sod_summary(r))
+    first.sort(key=lambda r: (not math.isfinite(r["l1"]), r["l1"]))
+    configurations = [(r["kernel"], r["eta"], r["mass"], r["viscosity"]) for r in first[:keep]]
+    rows = []
+    for kernel, eta, mass, viscosity in configurations:
+        for integrator in ("rk2", "leapfrog"):
+            cases = [sod_case(n, integrator, viscosity, kernel=kernel, eta=eta, mass=mass)
+                     for n in ns]
+            runs = [[run_case(c) for c in cases] for _ in range(rounds)]
+            row = dict(kernel=kernel, eta=eta, mass=mass, integrator=integrator,
+                       viscosity=viscosity)
+            for k, n in enumerate(ns):
+                row[f"l1_{n}"] = runs[0][k].get("l1", math.nan)
+                for key in ("wall_time", "cpu_time"):
+                    row[f"{key}_{n}"] = float(np.median([r[k][key] for r in runs]))
+            rows.append(row)
     last = f"l1_{ns[-1]}"
-    return sorted(rows, key=lambda r: (not math.isfinite(r[last]), r[last]))
+    return dict(first=first, best=sorted(rows, key=lambda r: (not math.isfinite(r[last]), r[last])))

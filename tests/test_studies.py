@@ -91,3 +91,34 @@ def test_lattice_bias_table():
     assert round(table["one_plus_b"]["cubic_spline"]["1.3"], 10) == 1.0034014831   # section 18
     assert table["one_plus_b"]["cubic_spline"]["1"] == pytest.approx(1.0, abs=1e-15)
     assert table["c_engine_max_rel_diff"] < 1e-14
+
+
+# --------------------------------------------------------------------------- the switch study
+
+def test_sod_switch_table_rows():
+    """scripts/switch_study.py's table at a small N: one row per integrator x
+    viscosity, the fixed-alpha rk2 row the plain Sod run's L1."""
+    rows = studies.sod_switch_table(ns=(90,), rounds=2)
+    assert [(r["integrator"], r["viscosity"]) for r in rows] == [
+        (i, v) for i in ("euler", "rk2", "leapfrog") for v in ("fixed", "mm97", "cd10")]
+    assert all(r["status"] == "completed" and math.isfinite(r["blip"]) for r in rows)
+    plain = studies.run_case(studies.case("shock_tube", 90, gamma=1.4, eta=1.2))
+    assert rows[3]["l1"] == plain["l1"]  # rk2, fixed: the same run
+
+
+def test_wave_amplitude_projects_on_the_mode():
+    x = np.linspace(-0.5, 0.5, 128, endpoint=False)
+    k = 2 * np.pi
+    v = 3e-4 * np.sin(k * x + 0.7) + 1e-4 * np.sin(3 * k * x)  # another mode: not counted
+    assert studies.wave_amplitude(x, v, 1.0) == pytest.approx(3e-4, rel=1e-12)
+
+
+@pytest.mark.slow
+def test_best_configuration_search_small():
+    result = studies.best_configuration_search(ns=(90, 180), kernels=("cubic_spline", "wendland_c2"),
+                                               etas=(1.0, 1.2), masses=("lattice",),
+                                               viscosities=("fixed", "cd10"), keep=2, rounds=1)
+    # wendland_c2 at eta 1.0 is left out only if eta <= sigma w(0); every other cell is a row
+    assert 6 <= len(result["first"]) <= 8
+    l1 = [r["l1_180"] for r in result["best"]]
+    assert len(result["best"]) == 4 and l1 == sorted(l1)

@@ -421,7 +421,7 @@ def test_a_switch_damps_the_sound_wave_less(integrator):
     alpha_min (mean 0.1000) by period 3."""
     from sphpy.studies import sound_wave_damping
     fixed = sound_wave_damping("fixed", integrator)["loss_per_period"]
-    assert 0.03 < fixed < 0.05  # the viscosity's damping, ~alpha c h k^2 per unit time
+    assert 0.03 < fixed < 0.05  # measured 4.06e-2 (rk2), 4.09e-2 (leapfrog): the test sees damping
     for viscosity in SWITCHES:
         r = sound_wave_damping(viscosity, integrator)
         assert 5 * r["loss_per_period"] <= fixed, (viscosity, r)
