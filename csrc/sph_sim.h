@@ -89,10 +89,7 @@ int sph_sim_alloc_arrays(sph_sim **sim, const sph_params *par, const double *x,
                          sph_error_record *err);
 
 /* A simulation continued from a saved state (a restart: sph_input.h reads
- * one from a TSV file).  As sph_sim_alloc_arrays, and alpha: under a switch
- * the dump's (finite; clamped into [alpha_min, alpha], which a restart's
- * options may have changed), or NULL to start at alpha as a new run does;
- * ignored under `fixed`.  Except that the scene
+ * one from a TSV file).  As sph_sim_alloc_arrays, except that the scene
  * stays par->scene, the one the run began with (the name only: the state
  * is x, v, u, m; "custom" for particles of one's own, which then needs
  * par->boundary), the clock starts at t (finite) instead of 0, and a
@@ -100,7 +97,10 @@ int sph_sim_alloc_arrays(sph_sim **sim, const sph_params *par, const double *x,
  * (a dump's h, converged at these positions, leaves the solve one step;
  * NULL or a bad value: the usual first guess).  The solve's root does not
  * depend on the start beyond round-off (docs/physics.md 4.3), so neither
- * does anything else; steps, dt_last and the order changes start at 0. */
+ * does anything else; steps, dt_last and the order changes start at 0.
+ * Under a viscosity switch alpha is the dump's (finite; clamped into
+ * [alpha_min, alpha], which a restart's options may have changed), or NULL
+ * to start at alpha as a new run does; under `fixed` it is ignored. */
 int sph_sim_alloc_restart(sph_sim **sim, const sph_params *par,
                           const double *x, const double *v, const double *u,
                           const double *m, const double *h,
