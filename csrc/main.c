@@ -33,7 +33,7 @@ static const char *names(sph_registry r, const char *sep, char *buf,
 }
 
 static void print_usage(void) {
-  char k[256], m[128], i[512], e[128], r[64];
+  char k[256], m[128], i[512], e[128], r[64], v[64];
   printf(
       "usage: SPH -f FILE [options]\n"
       "  -f FILE   output file (required); energy log beside it as FILE.ev\n"
@@ -78,13 +78,18 @@ static void print_usage(void) {
       "  --left RHO,V,P  --right RHO,V,P  --x0 X   the riemann scene's states "
       "and\n               diaphragm (Sod's: 1,0,1 and 0.125,0,0.1 at x0 = "
       "0)\n"
+      "  --viscosity V  how alpha is set: %s (fixed: --alpha\n"
+      "               everywhere; a switch: each particle's alpha in "
+      "[--alpha-min, --alpha])\n"
+      "  --alpha-min A  a switch's smallest alpha (0.1)\n"
       "exit status: 0 done, 1 not enough memory, 2 bad input, 3 numerical "
       "failure, 130 interrupted\n",
       names(SPH_REGISTRY_INTEGRATORS, " | ", r, sizeof r),
       names(SPH_REGISTRY_SCENES, " | ", i, sizeof i),
       names(SPH_REGISTRY_EOSES, " | ", e, sizeof e),
       names(SPH_REGISTRY_KERNELS, " | ", k, sizeof k),
-      names(SPH_REGISTRY_MASS_RULES, " | ", m, sizeof m));
+      names(SPH_REGISTRY_MASS_RULES, " | ", m, sizeof m),
+      names(SPH_REGISTRY_VISCOSITIES, " | ", v, sizeof v));
 }
 
 static volatile sig_atomic_t interrupted = 0;
@@ -164,8 +169,8 @@ static int parse_name(const char *opt, const char *arg, char *dest,
 }
 
 enum { OPT_GAMMA = 256, OPT_ALPHA, OPT_BETA, OPT_ALPHA_U, OPT_ETA, OPT_CFL,
-       OPT_CS, OPT_MASS, OPT_AMPLITUDE, OPT_RESTART, OPT_LEFT, OPT_RIGHT,
-       OPT_X0, OPT_HELP };
+       OPT_CS, OPT_MASS, OPT_AMPLITUDE, OPT_VISCOSITY, OPT_ALPHA_MIN,
+       OPT_RESTART, OPT_LEFT, OPT_RIGHT, OPT_X0, OPT_HELP };
 
 typedef struct {
   sph_params par;
@@ -185,6 +190,8 @@ static const struct option long_options[] = {
     {"cs", required_argument, NULL, OPT_CS},
     {"mass", required_argument, NULL, OPT_MASS},
     {"amplitude", required_argument, NULL, OPT_AMPLITUDE},
+    {"viscosity", required_argument, NULL, OPT_VISCOSITY},
+    {"alpha-min", required_argument, NULL, OPT_ALPHA_MIN},
     {"restart", required_argument, NULL, OPT_RESTART},
     {"left", required_argument, NULL, OPT_LEFT},
     {"right", required_argument, NULL, OPT_RIGHT},
@@ -264,6 +271,10 @@ static int parse(int argc, char **argv, options *o) {
       case OPT_LEFT: err = parse_state(name, optarg, p->left); break;
       case OPT_RIGHT: err = parse_state(name, optarg, p->right); break;
       case OPT_X0: err = parse_double(name, optarg, &p->x0); break;
+      case OPT_VISCOSITY:
+        err = parse_name(name, optarg, p->viscosity, SPH_REGISTRY_VISCOSITIES);
+        break;
+      case OPT_ALPHA_MIN: err = parse_double(name, optarg, &p->alpha_min); break;
     }
     if (err) return err;
   }
@@ -457,6 +468,8 @@ static void apply_given(sph_params *par, const options *o) {
   if (seen[OPT_ETA]) par->eta = given->eta;
   if (seen[OPT_CFL]) par->cfl = given->cfl;
   if (seen[OPT_CS]) par->cs = given->cs;
+  if (seen[OPT_VISCOSITY]) strcpy(par->viscosity, given->viscosity);
+  if (seen[OPT_ALPHA_MIN]) par->alpha_min = given->alpha_min;
 }
 
 /* The simulation continued from the last complete dump of o->restart, and
@@ -496,8 +509,8 @@ static int restart(options *o, sph_sim **sim, double *t_end,
     code = 2;
   }
   if (!code) {
-    status = sph_sim_alloc_restart(sim, &par, d.x, d.v, d.u, d.m, d.h, d.t,
-                                   &err);
+    status = sph_sim_alloc_restart(sim, &par, d.x, d.v, d.u, d.m, d.h,
+                                   d.alpha, d.t, &err);
     if (status) {
       fprintf(stderr, "SPH: cannot restart from '%s' (t = %s): %s\n",
               o->restart, t, err.message);

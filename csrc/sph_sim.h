@@ -32,6 +32,11 @@ typedef struct {
   double gamma;                     /* adiabatic index. 0 */
   double cs;                        /* isothermal sound speed. Default 1 */
   double alpha, beta;               /* viscosity. Default 1, 2 */
+  /* How alpha is set (sph_registry.h: sph_viscosities; docs/physics.md
+   * 7.2): "fixed", or a switch with a per-particle alpha in [alpha_min,
+   * alpha].  Default "fixed", 0.1 */
+  char viscosity[SPH_NAME_LEN];
+  double alpha_min;
   double alpha_u;                   /* conductivity. Default 1 */
   double eta;                       /* h = eta m / rho. Default 1.3 */
   double cfl;                       /* timestep factor. Default 0.25 */
@@ -61,7 +66,11 @@ typedef enum {
   SPH_FIELD_OMEGA,
   SPH_FIELD_C,
   SPH_FIELD_DVDT,
-  SPH_FIELD_DUDT
+  SPH_FIELD_DUDT,
+  /* Each particle's alpha and d alpha/dt; under `fixed` the alpha
+   * parameter and 0 (arrays made when first asked for). */
+  SPH_FIELD_ALPHA,
+  SPH_FIELD_DALPHADT
 } sph_field;
 
 /* Fill *par with the defaults above. */
@@ -100,10 +109,14 @@ int sph_sim_alloc_arrays(sph_sim **sim, const sph_params *par, const double *x,
  * (a dump's h, converged at these positions, leaves the solve one step;
  * NULL or a bad value: the usual first guess).  The solve's root does not
  * depend on the start beyond round-off (docs/physics.md 4.3), so neither
- * does anything else; steps, dt_last and the order changes start at 0. */
+ * does anything else; steps, dt_last and the order changes start at 0.
+ * Under a viscosity switch alpha is the dump's (finite; clamped into
+ * [alpha_min, alpha], which a restart's options may have changed), or NULL
+ * to start at alpha as a new run does; under `fixed` it is ignored. */
 int sph_sim_alloc_restart(sph_sim **sim, const sph_params *par,
                           const double *x, const double *v, const double *u,
-                          const double *m, const double *h, double t,
+                          const double *m, const double *h,
+                          const double *alpha, double t,
                           sph_error_record *err);
 
 /* Warnings about the set-up, one per line ("" if none): an inexact scene,
@@ -184,7 +197,9 @@ size_t sph_sim_ghosts(const sph_sim *sim);
 void sph_sim_h_counts(const sph_sim *sim, unsigned long *sums,
                       unsigned long *solves);
 
-/* The n values of a field, in position order; valid until sph_sim_free. */
+/* The n values of a field, in position order; valid until sph_sim_free.
+ * NULL if the array of SPH_FIELD_ALPHA or SPH_FIELD_DALPHADT under `fixed`
+ * cannot be allocated. */
 const double *sph_sim_field(const sph_sim *sim, sph_field field);
 
 /* sum m v^2 / 2, sum m u, their sum; and sum m v. */
