@@ -1,6 +1,6 @@
 """Plot an sphpy TSV output file: the original code's main figure.
 
-    sphpy plot FILE.tsv [--frame K|-1] [--pdf] [--gif] [--out PATH]
+    sphpy plot FILE.tsv [--frame K|-1] [--pdf] [--gif] [--out PATH] [--left RHO,V,P --right RHO,V,P [--x0 X]]
     python plotting/plot.py FILE.tsv ...   (the same, from a checkout)
 
 One frame (the last by default): density, internal energy (ideal gas only),
@@ -9,9 +9,19 @@ with the exact solution drawn under the particles as a thick line; beside them
 the total kinetic, internal and total energy and the total momentum against
 time, from the ``.ev`` log when it is there and otherwise computed from the
 frames with the header's particle mass (1 when the header has none, as in the
-original code's files). The exact solution is `sphpy.exact`'s for the scene:
-Sod's shock tube (ideal gas only), colliding streams, or the uniform state. It
-ignores the walls, so it holds only until the waves reach them. sphpy's files
+original code's files). The exact solution is `sphpy.exact.solution`'s for the
+scene named by the header's `init` (docs/physics.md 17.8), with the header's
+EOS, gamma, cs, box_width and, for `riemann`, its left, right and x0: the exact
+Riemann solution (ideal or isothermal), the colliding streams, the linear sound
+wave, Noh's solution, or the Godunov reference of `shu_osher` and `blast_wave`
+(computed once per process; an animation makes one run through all its
+frames' times); the uniform scene's constant state. Where the scene compares
+in a window narrower than the box (14.6, 17.2), dotted lines mark it. Scenes
+without a solution (custom particles, unknown names) say "no exact solution".
+--left/--right/--x0 (left=, right=, x0= in Python) give a run its Riemann
+states: the overlay is then that Riemann problem, for a custom run too. The
+solutions ignore walls the scene does not pad away, so in such boxes they hold
+only until the waves reach them. sphpy's files
 are normalised to rho = 1 (docs/physics.md section 14); the original code's files have
 no `mass` in the header and unit masses, so for them the exact density and
 pressure are multiplied by 1 / (the normalised mass) (the equations are
@@ -19,8 +29,8 @@ invariant under that scaling, and the legend says so).
 
 Writes FILE.png next to the input (FILE.pdf with --pdf, or with --gif an
 animation of every frame, FILE.gif), or PATH given by --out. Importable:
-`plot_file(path, frame=-1, out=None, fmt=None)` and `animate_file(path, out=None)`
-return the path written. Uses matplotlib's object API with the Agg canvas only,
+`plot_file(path, frame=-1, out=None, fmt=None, left=None, right=None, x0=None)`
+and `animate_file(path, out=None, ...)` return the path written. Uses matplotlib's object API with the Agg canvas only,
 so importing this module changes no global matplotlib state.
 """
 
@@ -72,6 +82,27 @@ def _text(header, key, default=""):
     return default if value is None else str(value)
 
 
+def parse_state(text):
+    """A state "RHO,V,P" (as the binary's --left and --right take it) as a tuple of 3 finite floats."""
+    try:
+        state = tuple(float(q) for q in str(text).split(","))
+    except ValueError:
+        state = ()
+    if len(state) != 3 or not all(math.isfinite(q) for q in state):
+        raise InvalidParameterError(f"a state is RHO,V,P (three finite numbers), got {text!r}")
+    return state
+
+
+def _state(value):
+    """A header's state, or None if absent or not RHO,V,P."""
+    if value is None:
+        return None
+    try:
+        return parse_state(value)
+    except InvalidParameterError:
+        return None
+
+
 class _Run:
     """What a file's header says about the run, with the binary's defaults where absent."""
 
@@ -98,6 +129,11 @@ class _Run:
         self.width = width
         self.alpha = _num(hd, "alpha")
         self.beta = _num(hd, "beta")
+        # the riemann scene's states (header keys left, right: "RHO,V,P"; x0)
+        self.left = _state(hd.get("left"))
+        self.right = _state(hd.get("right"))
+        self.x0 = _num(hd, "x0")
+        self.amplitude = _num(hd, "amplitude")
 
     @staticmethod
     def _width_from_data(x):
@@ -153,41 +189,80 @@ class _Run:
 # --------------------------------------------------------------------------- exact solutions
 
 
-def exact_profiles(data: TsvData, t, xs):
+def exact_profiles(data: TsvData, t, xs, left=None, right=None, x0=None):
     """The exact solution at time t on positions xs: (dict of rho, v, P, u arrays, or None; note).
 
     The note says what is drawn (or why nothing is): it goes into the legend.
+    left, right ((rho, v, P)) and x0 give a run's Riemann states (they replace
+    the header's, and make any run, a custom one too, that Riemann problem).
     """
-    run = _Run(data)
-    if t is None or not math.isfinite(t) or t < 0:
-        return None, "no exact solution (frame time unknown)"
+    prof, note, _ = _exact_frames(_Run(data), [t], xs, _given_states(left, right, x0))[0]
+    return prof, note
+
+
+def _given_states(left, right, x0):
+    if (left is None) != (right is None):
+        raise InvalidParameterError("give both the left and the right state, or neither")
+    if left is None:
+        if x0 is not None:
+            raise InvalidParameterError("x0 is given without the left and right states")
+        return None
+    return dict(left=parse_state(",".join(map(str, left))), right=parse_state(",".join(map(str, right))),
+                x0=None if x0 is None else float(x0))
+
+
+def _exact_frames(run, times, xs, states=None):
+    """(profiles or None, note, window or None) at each time: `exact.solutions` for the run's scene.
+
+    The uniform scene has no solution in `sphpy.exact` (17.8: its state does
+    not change); its constant state is drawn.
+    """
+    ok = [t is not None and math.isfinite(t) and t >= 0 for t in times]
+    if not all(ok):
+        out = [(None, "no exact solution (frame time unknown)", None)] * len(times)
+        if any(ok):
+            known = iter(_exact_frames(run, [t for t, k in zip(times, ok) if k], xs, states))
+            out = [next(known) if k else o for o, k in zip(out, ok)]
+        return out
     scale = run.density_scale()
+    if states is not None:
+        scene, params = exact.CUSTOM, dict(states)
+        params["x0"] = params["x0"] if params["x0"] is not None else run.x0
+    else:
+        scene = run.init
+        params = dict(left=run.left, right=run.right, x0=run.x0, amplitude=run.amplitude)
+    params.update(gamma=run.gamma, eos=run.eos, cs=run.cs, width=run.width)
+    if scene == "uniform":
+        return [_uniform(run, xs, scale)] * len(times)
+    if scene not in exact.SCENES and scene != exact.CUSTOM:
+        return [(None, f"no exact solution for init={scene}", None)] * len(times)
     try:
-        if run.init == "shock_tube":
-            if not run.ideal:
-                return None, "no exact solution for the isothermal shock tube"
-            sol = exact.sod(xs, t, gamma=run.gamma)
-            label = "exact (Sod)"
-        elif run.init == "colliding_streams":
-            if run.ideal:
-                sol = exact.colliding_streams(xs, t, rho0=1.0, v0=math.sqrt(run.gamma), P0=1.0,
-                                              gamma=run.gamma)
-            else:
-                sol = exact.colliding_streams(xs, t, rho0=1.0, v0=run.cs, P0=run.cs**2, gamma=None)
-            label = "exact (colliding streams)"
-        elif run.init == "uniform":
-            ones = np.ones_like(xs, dtype=float)
-            P0 = 1.0 if run.ideal else run.cs**2
-            u0 = 1.0 / (run.gamma - 1.0) if run.ideal else math.nan
-            sol = {"rho": ones, "v": 0.0 * ones, "P": P0 * ones, "u": u0 * ones}
-            label = "exact (uniform)"
-        else:
-            return None, f"no exact solution for init={run.init}"
+        sols = exact.solutions(scene, xs, times, **params)
     except (SPHError, ValueError, ArithmeticError) as exc:
-        warnings.warn(f"exact solution not drawn: {exc}", stacklevel=2)
-        return None, "exact solution failed"
-    get = (lambda k: sol[k]) if isinstance(sol, dict) else (lambda k: getattr(sol, k))
-    prof = {k: np.asarray(get(k), dtype=float) for k in ("rho", "v", "P", "u")}
+        warnings.warn(f"exact solution not drawn: {exc}", stacklevel=3)
+        return [(None, "exact solution failed", None)] * len(times)
+    out = []
+    for sol in sols:
+        if not sol:
+            note = "no exact solution for init=custom" if scene == exact.CUSTOM else f"no exact solution ({sol.reason})"
+            out.append((None, note, None))
+            continue
+        prof = {k: np.asarray(getattr(sol, k), dtype=float) for k in ("rho", "v", "P")}
+        if sol.u is not None:
+            prof["u"] = np.asarray(sol.u, dtype=float)
+        out.append(_scaled(prof, sol.label, scale) + (sol.window,))
+    return out
+
+
+def _uniform(run, xs, scale):
+    ones = np.ones_like(xs, dtype=float)
+    P0 = 1.0 if run.ideal else run.cs**2
+    u0 = 1.0 / (run.gamma - 1.0) if run.ideal else math.nan
+    prof = {"rho": ones, "v": 0.0 * ones, "P": P0 * ones, "u": u0 * ones}
+    return _scaled(prof, "exact (uniform)", scale) + (None,)
+
+
+def _scaled(prof, label, scale):
     if scale != 1.0:
         prof["rho"] = prof["rho"] * scale
         prof["P"] = prof["P"] * scale
@@ -259,9 +334,11 @@ def _limits(*arrays, rel_min=1e-6):
 class _Plot:
     """The figure for one file, drawn for one frame and redrawn for others (animation)."""
 
-    def __init__(self, data: TsvData, dpi=100):
+    def __init__(self, data: TsvData, dpi=100, states=None):
         self.data = data
         self.run = run = _Run(data)
+        self.states = states
+        self.exact = {}  # frame -> (profiles, note, window)
         self.names = run.panels()
         L = run.width
         self.xs = np.linspace(-L / 2.0, L / 2.0, 1601)
@@ -287,8 +364,10 @@ class _Plot:
         n = data.n
         marker = dict(marker="o", ms=3.0 if n <= 400 else (2.0 if n <= 2000 else 1.0),
                       ls="none", color=_SPH_COLOUR, zorder=3)
-        self.sph_lines, self.exact_lines = {}, {}
+        self.sph_lines, self.exact_lines, self.window_lines = {}, {}, {}
         for name, ax in self.axes.items():
+            self.window_lines[name] = [ax.axvline(np.nan, color="0.35", ls=":", lw=1.2, zorder=1)
+                                       for _ in range(2)]
             (self.exact_lines[name],) = ax.plot([], [], "-", lw=4.0, alpha=0.55,
                                                 color=_EXACT_COLOUR, zorder=2)
             (self.sph_lines[name],) = ax.plot([], [], **marker)
@@ -334,7 +413,17 @@ class _Plot:
         data, run = self.data, self.run
         t = float(data.times[k])
         x = data.x[k]
-        prof, note = exact_profiles(data, t, self.xs)
+        prof, note, win = self.exact_at([k])[k]
+        box = (-run.width / 2.0, run.width / 2.0)
+        inside = win is not None and (win[0] > box[0] + 1e-12 * run.width or win[1] < box[1] - 1e-12 * run.width)
+        show_window = inside and win[0] < win[1]
+        if inside and not show_window:
+            note += " (no comparison window left: the walls' waves fill the box)"
+        for name, lines in self.window_lines.items():
+            for line, edge in zip(lines, win if show_window else (np.nan, np.nan)):
+                line.set_xdata([edge, edge])
+        self.window_lines["rho"][0].set_label(
+            f"comparison window [{win[0]:.4g}, {win[1]:.4g}]" if show_window else "_nolegend_")
         for name, ax in self.axes.items():
             y = getattr(data, name)[k]
             self.sph_lines[name].set_data(x, y)
@@ -359,13 +448,23 @@ class _Plot:
             line.set_xdata([tm, tm])
         self.title.set_text(run.title(t))  # keeps the place the layout gave it
 
+    def exact_at(self, frames):
+        """{frame: (profiles, note, window)} for the frames, the missing ones computed together
+        (one Godunov run for a reference through all their times)."""
+        frames = sorted(set(int(k) for k in frames))
+        missing = [k for k in frames if k not in self.exact]
+        if missing:
+            times = [float(self.data.times[k]) for k in missing]
+            for k, result in zip(missing, _exact_frames(self.run, times, self.xs, self.states)):
+                self.exact[k] = result
+        return {k: self.exact[k] for k in frames}
+
     def all_frame_limits(self):
         """y-limits for every panel over all frames (data and exact solutions)."""
         data = self.data
         out = {}
         exact_all = {name: [] for name in self.names}
-        for k in range(data.n_frames):
-            prof, _ = exact_profiles(data, float(data.times[k]), self.xs)
+        for prof, _, _ in self.exact_at(range(data.n_frames)).values():
             if prof is not None:
                 for name in self.names:
                     if name in prof:
@@ -375,10 +474,13 @@ class _Plot:
         return out
 
 
-def make_figure(data: TsvData, frame: int = -1, dpi=100) -> Figure:
-    """The figure (a matplotlib Figure, Agg canvas) for one frame of `data`."""
+def make_figure(data: TsvData, frame: int = -1, dpi=100, left=None, right=None, x0=None) -> Figure:
+    """The figure (a matplotlib Figure, Agg canvas) for one frame of `data`.
+
+    left, right ((rho, v, P)), x0: the run's Riemann states, as for `exact_profiles`.
+    """
     k = _frame_index(data, frame)
-    plot = _Plot(data, dpi=dpi)
+    plot = _Plot(data, dpi=dpi, states=_given_states(left, right, x0))
     plot.draw(k)
     return plot.fig
 
@@ -401,12 +503,13 @@ def _default_out(path, ext):
     return out
 
 
-def plot_file(path, frame=-1, out=None, fmt=None, dpi=100) -> str:
+def plot_file(path, frame=-1, out=None, fmt=None, dpi=100, left=None, right=None, x0=None) -> str:
     """Plot one frame of a TSV file and save it; returns the path written.
 
     frame: index (negative from the end, -1 the last). fmt: "png", "pdf" or
     "svg"; None takes it from `out`'s extension, else png. out: default the
-    input path with its extension replaced by the format's.
+    input path with its extension replaced by the format's. left, right, x0:
+    the run's Riemann states (`exact_profiles`).
     Raises FormatError for a bad file, InvalidParameterError for a bad frame or
     format, OSError if the file cannot be read or the figure written.
     """
@@ -417,24 +520,26 @@ def plot_file(path, frame=-1, out=None, fmt=None, dpi=100) -> str:
     if fmt not in FORMATS:
         raise InvalidParameterError(f"fmt must be one of {', '.join(FORMATS)}, got {fmt!r}")
     data = read_tsv(path)
-    fig = make_figure(data, frame, dpi=dpi)
+    fig = make_figure(data, frame, dpi=dpi, left=left, right=right, x0=x0)
     out = _default_out(path, fmt) if out is None else os.fsdecode(os.fspath(out))
     fig.savefig(out, format=fmt)
     return out
 
 
-def animate_file(path, out=None, fps=10, every=1, dpi=80) -> str:
+def animate_file(path, out=None, fps=10, every=1, dpi=80, left=None, right=None, x0=None) -> str:
     """Write a GIF of every frame (every `every`-th, always the last) of a TSV file.
 
     out: default the input path with the extension .gif. Returns the path written.
+    left, right, x0: the run's Riemann states (`exact_profiles`).
     """
     if isinstance(every, bool) or not isinstance(every, (int, np.integer)) or every < 1:
         raise InvalidParameterError(f"every must be a positive integer, got {every!r}")
     if not (isinstance(fps, (int, float)) and math.isfinite(fps) and fps > 0):
         raise InvalidParameterError(f"fps must be a positive number, got {fps!r}")
+    states = _given_states(left, right, x0)
     data = read_tsv(path)
     out = _default_out(path, "gif") if out is None else os.fsdecode(os.fspath(out))
-    plot = _Plot(data, dpi=dpi)
+    plot = _Plot(data, dpi=dpi, states=states)
     limits = plot.all_frame_limits()
     frames = list(range(0, data.n_frames, every))
     if frames[-1] != data.n_frames - 1:
@@ -455,6 +560,13 @@ def animate_file(path, out=None, fps=10, every=1, dpi=80) -> str:
 # --------------------------------------------------------------------------- command line
 
 
+def _state_option(text):
+    try:
+        return parse_state(text)
+    except InvalidParameterError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
 def main(argv=None, prog="sphpy plot") -> int:
     parser = argparse.ArgumentParser(
         prog=prog,
@@ -467,13 +579,20 @@ def main(argv=None, prog="sphpy plot") -> int:
     kind.add_argument("--pdf", action="store_true", help="write a PDF instead of a PNG")
     kind.add_argument("--gif", action="store_true", help="write an animation of all frames (GIF)")
     parser.add_argument("--out", metavar="PATH", help="output path (default: next to the input)")
+    parser.add_argument("--left", metavar="RHO,V,P", type=_state_option,
+                        help="the run's left Riemann state (with --right): the overlay is that Riemann problem")
+    parser.add_argument("--right", metavar="RHO,V,P", type=_state_option, help="the run's right Riemann state")
+    parser.add_argument("--x0", metavar="X", type=float, help="the diaphragm (default: the header's, else 0)")
     args = parser.parse_args(argv)
+    if (args.left is None) != (args.right is None) or (args.x0 is not None and args.left is None):
+        parser.error("--left and --right go together (and --x0 needs them)")
+    states = dict(left=args.left, right=args.right, x0=args.x0)
     try:
         if args.gif:
-            written = animate_file(args.file, out=args.out)
+            written = animate_file(args.file, out=args.out, **states)
         else:
             written = plot_file(args.file, frame=args.frame, out=args.out,
-                                fmt="pdf" if args.pdf else (None if args.out else "png"))
+                                fmt="pdf" if args.pdf else (None if args.out else "png"), **states)
     except (SPHError, OSError) as exc:
         print(f"{prog}: error: {exc}", file=sys.stderr)
         return 1

@@ -118,13 +118,15 @@ def test_exact_scaling_of_original_uniform(tmp_path):
     np.testing.assert_allclose(prof["P"], 20.0)  # cs = 1
 
 
-def test_isothermal_shock_tube_says_no_exact(tmp_path):
+def test_isothermal_shock_tube_draws_the_isothermal_riemann_solution(tmp_path):
     path = synthetic_run(tmp_path / "iso.tsv", "shock_tube", "isothermal")
-    prof, note = plot.exact_profiles(plot.read_tsv(path), 0.1, np.zeros(3))
-    assert prof is None and "isothermal" in note
-    fig = plot.make_figure(plot.read_tsv(path))
-    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
-    assert any("no exact solution" in s for s in labels)
+    xs = np.linspace(-0.5, 0.5, 7)
+    prof, note = plot.exact_profiles(plot.read_tsv(path), 0.1, xs)
+    expect = exact.isothermal_riemann(xs, 0.1, (1.0, 0.0), (0.125, 0.0), 1.0)
+    assert np.array_equal(prof["rho"], expect.rho) and np.array_equal(prof["v"], expect.v)
+    assert "isothermal Riemann" in note
+    lines, legend = _exact_lines(plot.make_figure(plot.read_tsv(path)))
+    assert lines and not any("no exact solution" in s for s in legend)
 
 
 def test_panels_follow_header(tmp_path):
@@ -238,9 +240,129 @@ def test_custom_run_has_no_exact_overlay(tmp_path, eos):
 
 def test_unknown_scene_has_no_exact_overlay(tmp_path):
     path = synthetic_run(tmp_path / "u.tsv", "uniform", "ideal")
-    text = path.read_text().replace("init=uniform", "init=blast_wave", 1)
+    text = path.read_text().replace("init=uniform", "init=vortex", 1)
     path.write_text(text)
     lines, legend = _exact_lines(plot.make_figure(plot.read_tsv(path)))
-    assert lines == [] and "no exact solution for init=blast_wave" in legend
+    assert lines == [] and "no exact solution for init=vortex" in legend
     control = synthetic_run(tmp_path / "c.tsv", "uniform", "ideal")  # the check can see a line
     assert _exact_lines(plot.make_figure(plot.read_tsv(control)))[0]
+
+
+# ---------------------------------------------------------------- the scenes of docs/physics.md 14.6-14.12
+
+
+def scene_run(path, init, eos="ideal", n=40, frames=2, duration=None, extra=None):
+    """A small TSV of a scene with its defaults from sphpy.exact.SCENES (a lattice; the values do not matter)."""
+    entry = exact.SCENES[init]
+    width, gamma = entry["width"], entry["gamma"]
+    duration = entry["end_time"] if duration is None else duration
+    header = {"N": n, "var_smoothlength": 1, "adap_timestep": 1, "duration": duration, "box_width": width,
+              "dump_interval": duration / max(frames - 1, 1), "kernel": "cubic_spline", "method": "rk2",
+              "init": init, "EOS": eos, "gamma": gamma, "mass": width / n, "cs": 1.0,
+              "boundary": entry["boundary"]} | (extra or {})
+    x = (np.arange(n) + 0.5) * width / n - width / 2
+    with TsvWriter(path, header) as w:
+        for k in range(frames):
+            w.write_frame(x, np.ones(n), np.zeros(n), np.ones(n), np.full(n, 2 * width / n), np.ones(n))
+    return path
+
+
+def _window_lines(fig):
+    return [line.get_xdata()[0] for line in fig.axes[0].lines
+            if line.get_linestyle() == ":" and np.isfinite(line.get_xdata()[0])]
+
+
+# reference scenes: a short run keeps the Godunov run cheap; colliding streams:
+# at its default t = 1 the walls' rarefactions (17.2) leave no window in the box of width 1
+SHORT = {"shu_osher": 0.05, "blast_wave": 0.002, "colliding_streams": 0.1}
+
+
+@pytest.mark.parametrize("init", [s for s in exact.SCENES if s != "uniform"])
+def test_every_scene_with_a_solution_is_overlaid_with_its_window(tmp_path, init):
+    path = scene_run(tmp_path / f"{init}.tsv", init, duration=SHORT.get(init))
+    data = plot.read_tsv(path)
+    fig = plot.make_figure(data)
+    lines, legend = _exact_lines(fig)
+    assert lines and not any("no exact solution" in s for s in legend), legend
+    entry = exact.SCENES[init]
+    sol = exact.solution(init, [0.0], data.times[-1], width=entry["width"], eos="ideal", gamma=entry["gamma"])
+    assert sol.label in legend
+    edges = _window_lines(fig)
+    L = exact.SCENES[init]["width"]
+    if sol.window[0] > -L / 2 or sol.window[1] < L / 2:  # a window inside the box is drawn
+        assert sorted(set(edges)) == list(sol.window)
+        assert any(s.startswith("comparison window") for s in legend)
+    else:
+        assert edges == []
+
+
+def test_riemann_states_from_the_header(tmp_path):
+    """The keys the binary writes for the riemann scene: left=RHO,V,P right=RHO,V,P x0=X."""
+    path = scene_run(tmp_path / "r.tsv", "riemann", extra={"left": "2,0.5,3", "right": "1,0,1", "x0": 0.1})
+    xs = np.linspace(-0.5, 0.5, 11)
+    prof, note = plot.exact_profiles(plot.read_tsv(path), 0.1, xs)
+    expect = exact.riemann(xs, 0.1, (2.0, 0.5, 3.0), (1.0, 0.0, 1.0), 1.4, x0=0.1)
+    assert np.array_equal(prof["rho"], expect.rho) and np.array_equal(prof["P"], expect.P)
+    # without the keys (an older file): the scene's default states, Sod's
+    bare = scene_run(tmp_path / "b.tsv", "riemann")
+    prof, _ = plot.exact_profiles(plot.read_tsv(bare), 0.1, xs)
+    assert np.array_equal(prof["rho"], exact.riemann(xs, 0.1, exact.SOD_LEFT, exact.SOD_RIGHT, 1.4).rho)
+
+
+def test_custom_run_given_its_states(tmp_path):
+    path = synthetic_run(tmp_path / "c.tsv", "uniform", "ideal")
+    path.write_text(path.read_text().replace("init=uniform", "init=custom", 1))
+    data = plot.read_tsv(path)
+    xs = np.linspace(-0.5, 0.5, 9)
+    prof, note = plot.exact_profiles(data, 0.1, xs, left=(1, 0, 1), right=(0.5, 0, 0.4), x0=-0.1)
+    expect = exact.riemann(xs, 0.1, (1, 0, 1), (0.5, 0, 0.4), 5 / 3, x0=-0.1)
+    assert np.array_equal(prof["rho"], expect.rho) and "Riemann" in note
+    lines, _ = _exact_lines(plot.make_figure(data, left=(1, 0, 1), right=(0.5, 0, 0.4)))
+    assert lines
+    with pytest.raises(InvalidParameterError):
+        plot.exact_profiles(data, 0.1, xs, left=(1, 0, 1))  # one state alone
+    with pytest.raises(InvalidParameterError):
+        plot.exact_profiles(data, 0.1, xs, left=(1, 0), right=(1, 0, 1))
+
+
+@pytest.mark.parametrize("command", [["-m", "sphpy", "plot"], [str(PLOT_PY)]], ids=["sphpy", "plot.py"])
+def test_command_line_states(tmp_path, command):
+    path = synthetic_run(tmp_path / "c.tsv", "uniform", "ideal")
+    path.write_text(path.read_text().replace("init=uniform", "init=custom", 1))
+
+    def run(*args):
+        return subprocess.run([sys.executable, *command, str(path), *args], capture_output=True, text=True,
+                              timeout=300)
+
+    r = run("--left", "1,0,1", "--right", "0.125,0,0.1", "--x0", "0.05", "--out", str(tmp_path / "s.png"))
+    assert r.returncode == 0, r.stderr
+    assert_file(tmp_path / "s.png", PNG_MAGIC)
+    for bad in (["--left", "1,0,1"], ["--left", "1,0", "--right", "1,0,1"], ["--x0", "0.1"],
+                ["--left", "1,0,nan", "--right", "1,0,1"]):
+        r = run(*bad)
+        assert r.returncode == 2 and "error" in r.stderr, (bad, r.stderr)
+
+
+def test_an_animation_of_a_reference_scene_makes_one_godunov_run(tmp_path, monkeypatch):
+    from sphpy import godunov
+
+    calls = []
+    real = godunov.snapshots
+    monkeypatch.setattr(godunov, "snapshots", lambda *a, **k: calls.append(a[4]) or real(*a, **k))
+    path = scene_run(tmp_path / "s.tsv", "shu_osher", frames=4, duration=0.0301)  # a time no other test asks for
+    assert_file(plot.animate_file(path), GIF_MAGIC)
+    assert len(calls) == 1 and len(calls[0]) == 4  # all four frames' times in one run
+
+
+def test_isothermal_reference_scene_says_why_there_is_none(tmp_path):
+    path = scene_run(tmp_path / "b.tsv", "blast_wave", eos="isothermal", duration=0.001)
+    lines, legend = _exact_lines(plot.make_figure(plot.read_tsv(path)))
+    assert lines == [] and any("no exact solution" in s and "isothermal" in s for s in legend), legend
+
+
+def test_colliding_streams_without_a_window_says_so(tmp_path):
+    path = scene_run(tmp_path / "c.tsv", "colliding_streams")  # t = 1: the walls' waves fill the box
+    fig = plot.make_figure(plot.read_tsv(path))
+    lines, legend = _exact_lines(fig)
+    assert lines and any("no comparison window left" in s for s in legend)
+    assert _window_lines(fig) == []
