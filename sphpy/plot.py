@@ -83,10 +83,12 @@ def _text(header, key, default=""):
 
 
 def parse_state(text):
-    """A state "RHO,V,P" (as the binary's --left and --right take it) as a tuple of 3 finite floats."""
+    """A state "RHO,V,P" (as the binary's --left and --right take it), or a sequence of 3 numbers
+    (as a reader may give the header's), as a tuple of 3 finite floats."""
+    items = text if isinstance(text, (tuple, list)) else str(text).split(",")
     try:
-        state = tuple(float(q) for q in str(text).split(","))
-    except ValueError:
+        state = tuple(float(q) for q in items)
+    except (TypeError, ValueError):
         state = ()
     if len(state) != 3 or not all(math.isfinite(q) for q in state):
         raise InvalidParameterError(f"a state is RHO,V,P (three finite numbers), got {text!r}")
@@ -207,7 +209,7 @@ def _given_states(left, right, x0):
         if x0 is not None:
             raise InvalidParameterError("x0 is given without the left and right states")
         return None
-    return dict(left=parse_state(",".join(map(str, left))), right=parse_state(",".join(map(str, right))),
+    return dict(left=parse_state(tuple(left)), right=parse_state(tuple(right)),
                 x0=None if x0 is None else float(x0))
 
 
