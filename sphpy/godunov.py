@@ -145,12 +145,16 @@ def _hllc(left, right, g):
     q = np.where(left_side, qL, qR)
     S = np.where(left_side, SL, SR)
     s = np.where(left_side, np.minimum(SL, 0.0), np.maximum(SR, 0.0))
-    fac = q / (S - S_star)  # the star density
     F0, F1, F2 = _flux(r, v, p, E)
     m = r * v
-    return (F0 + s * (fac - r),
-            F1 + s * (fac * S_star - m),
-            F2 + s * (fac * (E / r + (S_star - v) * (S_star + p / q)) - E))
+    # S_K - S* vanishes only where s = 0 (a wave speed of 0 on the side taken): F_K there
+    with np.errstate(divide="ignore", invalid="ignore"):
+        fac = q / (S - S_star)  # the star density
+        star = (F0 + s * (fac - r),
+                F1 + s * (fac * S_star - m),
+                F2 + s * (fac * (E / r + (S_star - v) * (S_star + p / q)) - E))
+    direct = s == 0.0
+    return tuple(np.where(direct, F, Fs) for F, Fs in zip((F0, F1, F2), star))
 
 
 def _limited_slope(w, limiter):

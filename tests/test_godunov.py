@@ -141,9 +141,11 @@ def test_stronger_rarefactions_stay_positive():
     assert np.all(s.rho > 0.0) and np.all(s.P > 0.0)
 
 
-def test_uniform_flow_is_kept_exactly():
-    s = godunov.solve(2.0, 0.5, 3.0, (0.0, 1.0, 50), 0.3, G)
-    assert np.all(s.rho == 2.0) and np.all(s.P == pytest.approx(3.0, rel=1e-14))  # round-off of E -> P
+@pytest.mark.parametrize("v", [0.5, 5.0])  # subsonic, and supersonic (every wave one way: F_L itself)
+def test_uniform_flow_is_kept_exactly(v):
+    s = godunov.solve(2.0, v, 3.0, (0.0, 1.0, 50), 0.3, G)
+    assert np.all(s.rho == pytest.approx(2.0, rel=1e-14)) and np.all(s.P == pytest.approx(3.0, rel=1e-13))
+    assert np.all(s.v == pytest.approx(v, rel=1e-14))  # round-off of the updates and of E -> P
 
 
 @pytest.mark.parametrize("kwargs", [

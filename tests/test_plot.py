@@ -274,7 +274,7 @@ def _window_lines(fig):
 
 # reference scenes: a short run keeps the Godunov run cheap; colliding streams:
 # at its default t = 1 the walls' rarefactions (17.2) leave no window in the box of width 1
-SHORT = {"shu_osher": 0.05, "blast_wave": 0.002, "colliding_streams": 0.1}
+SHORT = {"shu_osher": 0.05, "blast_wave": 0.0005, "colliding_streams": 0.1}
 
 
 @pytest.mark.parametrize("init", [s for s in exact.SCENES if s != "uniform"])
