@@ -940,7 +940,9 @@ def solutions(scene, x, times, **params) -> list:
         win = entry["window"] or (-0.5 * width, 0.5 * width)
         out = []
         for ref in references(scene, times, gamma=gamma, width=width):
-            rho, v, P, u = (np.interp(xa, ref.x, q, left=np.nan, right=np.nan)
+            # linear between cell centres; the end cells' values out to the domain's edges; nan beyond
+            edges = np.concatenate([[ref.lo], ref.x, [ref.hi]])
+            rho, v, P, u = (np.interp(xa, edges, np.concatenate([q[:1], q, q[-1:]]), left=np.nan, right=np.nan)
                             for q in (ref.rho, ref.v, ref.P, ref.u))
             out.append(SceneSolution(scene=scene, x=xa, t=ref.t, rho=rho, v=v, P=P, u=u, window=win,
                                      kind="reference", label=f"reference (Godunov, {ref.x.size} cells, {gas})",

@@ -68,8 +68,10 @@ _MAX_STEPS = 10_000_000
 
 @dataclass(frozen=True)
 class GodunovSolution:
-    """The state at time t on the cell centres x: rho, v, P, u = P/((gamma - 1) rho)."""
+    """The state at time t on the cell centres x of the grid [lo, hi]: rho, v, P, u = P/((gamma - 1) rho)."""
 
+    lo: float
+    hi: float
     x: np.ndarray
     rho: np.ndarray
     v: np.ndarray
@@ -281,6 +283,6 @@ def snapshots(rho, v, P, grid, times, gamma, ends=("transmissive", "transmissive
                 raise NumericalError(f"Godunov solver: more than {_MAX_STEPS} steps (dt = {dt:.3g})",
                                      quantity="dt", value=dt)
         r, vv, p = _primitive(*U[:, 2:-2].copy(), g)  # a copy: U's rows are updated in place
-        out.append(GodunovSolution(x=x, rho=r, v=vv, P=p, u=p / ((g - 1.0) * r), t=t_out, gamma=g, dx=dx,
+        out.append(GodunovSolution(lo=lo, hi=hi, x=x, rho=r, v=vv, P=p, u=p / ((g - 1.0) * r), t=t_out, gamma=g, dx=dx,
                                    steps=steps))
     return out

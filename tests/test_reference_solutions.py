@@ -34,6 +34,8 @@ def test_shu_osher_reference_is_the_window_and_keeps_the_unshocked_field():
     assert s.kind == "reference" and s.window == (-5.0, 5.0)
     assert f"{exact.REFERENCE_CELLS_SHU_OSHER} cells" in s.label
     assert np.isnan(s.rho[0]) and np.isnan(s.rho[-1])  # outside the classic domain: no reference
+    edge = exact.solution("shu_osher", [-5.0, -4.9999, 4.9999, 5.0], 0.1)
+    assert np.all(np.isfinite(edge.rho))  # up to the domain's edges (beyond the outer cell centres)
     ref = s.detail
     ahead = ref.x > -3.0  # the shock has moved 0.36 from x0 = -4
     # gas at rest at uniform pressure: HLLC's fluxes vanish there up to round-off
