@@ -11,10 +11,11 @@ against them (build/SPH of the scenes branch, defaults, rk2, alpha = 1):
         reference's own difference -> 4000 cells
     blast_wave (t = 0.038, the box, reflecting)
         1000 vs 2000 2.27e-2, 2000 vs 4000 1.38e-2, 4000 vs 8000 8.22e-3 (order 0.75)
-        run times 2.3, 7.8, 34, 183 s (2 busy cores; 8000 cells alone: about 45 s)
-        SPH: N = 1000 8.96e-2, N = 4000 3.92e-2 (against 4000 cells) -> 8000
-        cells, the most this numpy solver affords: its own difference is 1/11 of
-        SPH's at N = 1000 but only 1/5 at N = 4000.
+        run times 2.3, 7.8, 34, 183 s (2 busy cores; 8000 cells, 16064 steps, took
+        257 s with the cores shared by other jobs, ~0.35 us per cell and step unloaded)
+        SPH: N = 1000 9.55e-2, N = 4000 3.26e-2 (against 8000 cells) -> 8000
+        cells, the most this numpy solver affords: its own difference is 1/12 of
+        SPH's error at N = 1000 but only 1/4 at N = 4000.
 
 The fast tests below check what a reference must get right at any resolution
 at early times (the exact solution while the waves are still apart); the
