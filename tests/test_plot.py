@@ -298,15 +298,12 @@ def test_every_scene_with_a_solution_is_overlaid_with_its_window(tmp_path, init)
 
 def test_riemann_states_from_the_header(tmp_path):
     """The keys the binary writes for the riemann scene: left=RHO,V,P right=RHO,V,P x0=X."""
-    path = scene_run(tmp_path / "r.tsv", "riemann", extra={"left": "2,0.5,3", "right": "1,0,1", "x0": 0.1})
+    path = scene_run(tmp_path / "r.tsv", "riemann", extra={"left": (2.0, 0.5, 3.0), "right": (1.0, 0.0, 1.0),
+                                                          "x0": 0.1})
     xs = np.linspace(-0.5, 0.5, 11)
     prof, note = plot.exact_profiles(plot.read_tsv(path), 0.1, xs)
     expect = exact.riemann(xs, 0.1, (2.0, 0.5, 3.0), (1.0, 0.0, 1.0), 1.4, x0=0.1)
     assert np.array_equal(prof["rho"], expect.rho) and np.array_equal(prof["P"], expect.P)
-    # a reader that gives the states as tuples (the scenes branch's io) works alike
-    data = plot.read_tsv(path)
-    data.header.update(left=(2.0, 0.5, 3.0), right=(1.0, 0.0, 1.0))
-    assert np.array_equal(plot.exact_profiles(data, 0.1, xs)[0]["rho"], expect.rho)
     # without the keys (an older file): the scene's default states, Sod's
     bare = scene_run(tmp_path / "b.tsv", "riemann")
     prof, _ = plot.exact_profiles(plot.read_tsv(bare), 0.1, xs)
