@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Install what sphpy needs on a fresh Debian machine: GSL and a C toolchain
 # (apt), then a virtual environment at .venv with the package installed
-# editable (this compiles the cffi extension) and the test tools.
+# editable (this compiles the cffi extension), the test tools and Dask (the
+# sweep tests start a LocalCluster).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -20,4 +21,4 @@ fi
 
 [ -x .venv/bin/python ] || python3 -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q -e '.[test]'
+.venv/bin/python -m pip install -q -e '.[test,dask]'

@@ -15,7 +15,7 @@ from .io import read_tsv
 
 __version__ = "0.1.0"
 
-__all__ = ["Simulation", "convergence", "read_tsv", "exact", "SPHError",
+__all__ = ["Simulation", "convergence", "sweep", "read_tsv", "exact", "SPHError",
            "InvalidParameterError", "NumericalError", "ConvergenceError",
            "TimestepError", "OutputError", "FormatError", "EngineMemoryError",
            "__version__"]
@@ -25,6 +25,9 @@ def __getattr__(name):
     if name == "Simulation":
         from .simulation import Simulation
         return Simulation
+    if name == "sweep":
+        from .sweeps import sweep
+        return sweep
     if name == "convergence":
         from .convergence import convergence
         return convergence

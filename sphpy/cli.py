@@ -4,6 +4,7 @@
     sphpy run -T -f perf.tsv
     sphpy plot shock.tsv [--pdf] [--gif]
     sphpy figures [--quick] [--out DIR]
+    sphpy sweep --out FILE.csv [--scheduler ADDR] [--workers N] NAME=V1,V2,... ...
 
 `run` takes the binary's options (short and long forms) and exits as the
 binary does: 0 done, 2 bad input or output file, 3 numerical failure (the
@@ -393,7 +394,10 @@ def _perf_tests(args):
 # package, sphpy.plot and sphpy.figures (imported only then: they import
 # matplotlib).
 SCRIPTS = {"plot": "plot a TSV file (sphpy.plot; --help for its options)",
-           "figures": "make the figures (sphpy.figures; --help for its options)"}
+           "figures": "make the figures (sphpy.figures; --help for its options)",
+           "sweep": "a parameter sweep into a CSV table (sphpy.sweeps; --help for its options)"}
+#: The module of each script whose name is not the command's.
+MODULES = {"sweep": "sweeps"}
 
 
 def _show_warning(message, category, filename, lineno, file=None, line=None):
@@ -414,7 +418,8 @@ def _parser():
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else list(argv)
     if argv and argv[0] in SCRIPTS:
-        return importlib.import_module(f".{argv[0]}", __package__).main(argv[1:])
+        module = MODULES.get(argv[0], argv[0])
+        return importlib.import_module(f".{module}", __package__).main(argv[1:])
     args = _parser().parse_args(argv)
     with warnings.catch_warnings():
         warnings.showwarning = _show_warning

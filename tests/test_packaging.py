@@ -67,15 +67,16 @@ def test_import_sphpy_imports_no_matplotlib():
     assert r.returncode == 0, r.stderr
 
 
-@pytest.mark.parametrize("command", ["plot", "figures"])
-def test_cli_dispatches_to_the_package(command, monkeypatch):
-    """`sphpy plot` and `sphpy figures` call sphpy.plot.main / sphpy.figures.main,
-    without touching sys.path (so they work from an installed wheel)."""
+@pytest.mark.parametrize("command, name", [("plot", "plot"), ("figures", "figures"), ("sweep", "sweeps")])
+def test_cli_dispatches_to_the_package(command, name, monkeypatch):
+    """`sphpy plot`, `sphpy figures` and `sphpy sweep` call sphpy.plot.main,
+    sphpy.figures.main and sphpy.sweeps.main, without touching sys.path (so
+    they work from an installed wheel)."""
     import importlib
 
     from sphpy import cli
 
-    module = importlib.import_module(f"sphpy.{command}")
+    module = importlib.import_module(f"sphpy.{name}")
     seen = []
     monkeypatch.setattr(module, "main", lambda argv=None: seen.append(argv) or 7)
     path = list(sys.path)

@@ -1,0 +1,607 @@
+"""Parameter sweeps: a grid of Simulation runs, one row each in a tidy CSV table.
+
+    sphpy sweep --out FILE.csv [--scheduler ADDR] [--workers N] [--timeout S]
+                [--cell NAME=V,NAME=V ...] NAME=V1,V2,... ...
+    sphpy.sweep(out, scheduler=None, workers=None, cells=(), timeout=TIMEOUT, **grid)
+
+A NAME is a `Simulation` constructor parameter, `scene`, `n` or `until` (the
+end time; absent: the scene's, `_end_time`).  Values are parsed to the
+parameter's type (numbers, names, None); one value fixes a name, several make
+it a dimension of the grid, the cells being the product of the dimensions.
+`cells` (`--cell`, repeatable) adds explicit cells: each takes the fixed names
+of the grid unless it sets them, never the swept ones.
+
+One row per cell: every swept name, then `RESULTS` (wall time of the
+construction and run, steps, end time reached, the L1/L2/Linf errors of rho
+and the L1 of v and P against the exact solution where the scene has one,
+the largest relative energy error over the steps, the momentum drift, order
+changes and excess total variation) and the stability class `status` by the
+stability maps' rules (`sphpy.studies.classify`): stable, oscillating (the
+rules that fired in `flags`), failed (`failure` the failing quantity,
+`message` the engine's) or timeout.
+
+Reliability.  Each row is written by this process (never a worker, so a
+retried task cannot write twice) with one write call and fsync as its cell
+ends, so the table is readable during the sweep and never holds half a row;
+a trailing partial line left by a killed writer is dropped on the next run.
+A cell's identity is its parameter dict, canonicalised (`cell_key`); a re-run
+skips the cells already in the table.  Each cell runs in a worker process
+(`_Runner`: a child process started with OMP_NUM_THREADS=1, one thread per
+cell) that is killed at the cell's time limit, so even a stuck C call stops;
+the cell is then a `timeout` row.  Locally `workers` runners (default: the
+cores); with `scheduler` ("tcp://HOST:PORT" or a `dask.distributed.Client`)
+each Dask task drives a runner of its Dask worker (`pip install sphpy[dask]`).
+A run is a pure function of its parameters: the same row, wall time aside,
+locally, on Dask and in `run_cell` called in a loop.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import csv
+import inspect
+import io
+import itertools
+import json
+import math
+import os
+import subprocess
+import sys
+import threading
+import time
+import warnings
+from multiprocessing.connection import Connection
+
+import numpy as np
+
+import sphpy
+from sphpy import studies
+from sphpy.simulation import Simulation
+
+__all__ = ["sweep", "run_cell", "read_table", "cell_key", "grid_cells", "RESULTS", "TIMEOUT", "main"]
+
+#: The result columns, after the parameter columns.
+RESULTS = ("wall_time", "steps", "t", "l1_rho", "l2_rho", "linf_rho", "l1_v", "l1_P",
+           "energy_error", "momentum_error", "order_changes", "tv_excess",
+           "status", "flags", "failure", "message")
+TIMEOUT_STATUS = "timeout"
+STATUSES = studies.CLASSES + (TIMEOUT_STATUS,)
+#: Default time limit of one cell in seconds: generous (the largest cells of
+#: the figures take about a minute); a smaller one is a sweep's own choice.
+TIMEOUT = 3600.0
+#: The names that are not Simulation parameters.
+EXTRA = {"until": float}
+
+
+# --------------------------------------------------------------------------- parameters
+
+
+def _parameter_types():
+    """{name: type} of the Simulation constructor's parameters, from its
+    signature (so that a parameter added there can be swept at once): int,
+    float or str, None being admitted where the annotation says so."""
+    types = {}
+    for name, p in inspect.signature(Simulation.__init__).parameters.items():
+        if name == "self":
+            continue
+        ann = str(p.annotation)
+        types[name] = int if "int" in ann else float if "float" in ann else str
+    types.update(EXTRA)
+    return types
+
+
+TYPES = _parameter_types()
+
+
+def _end_time(scene):
+    """The end time of a cell without `until`.  THE PLACE TO CHANGE when the
+    scenes declare their end times (branch `scenes`): return the scene's own;
+    on main every scene runs to the binary's default, 1.0."""
+    return 1.0
+
+
+def parse_value(name, value):
+    """A grid value as its parameter's type: "None"/None, an int, a float
+    (ints too) or a name.  Raises ValueError naming the parameter."""
+    if name not in TYPES:
+        raise ValueError(f"unknown sweep parameter {name!r}: expected one of {', '.join(sorted(TYPES))}")
+    kind = TYPES[name]
+    if value is None or value == "None":
+        return None
+    if isinstance(value, str) and kind is not str:
+        try:
+            value = int(value, 10) if kind is int else float(value)
+        except ValueError:
+            raise ValueError(f"invalid {name}={value!r}: expected {'an integer' if kind is int else 'a number'}") from None
+    if kind is str:
+        if not isinstance(value, str):
+            raise ValueError(f"invalid {name}={value!r}: expected a name")
+        return value
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ValueError(f"invalid {name}={value!r}: expected a number")
+    if kind is int:
+        if float(value) != int(value):
+            raise ValueError(f"invalid {name}={value!r}: expected an integer")
+        return int(value)
+    return float(value)
+
+
+def cell_key(cell):
+    """A cell's identity: its parameters, parsed, as sorted JSON."""
+    return json.dumps({k: parse_value(k, v) for k, v in cell.items()}, sort_keys=True)
+
+
+def grid_cells(grid, cells=()):
+    """The cells of a grid ({name: value or list}) and of explicit cells, in
+    order, each once: the product of the swept names (several values) with
+    the fixed ones; an explicit cell takes the fixed names it does not set."""
+    fixed, swept = {}, {}
+    for name, values in grid.items():
+        values = list(values) if isinstance(values, (list, tuple)) else [values]
+        if not values:
+            raise ValueError(f"no value for {name}")
+        values = [parse_value(name, v) for v in values]
+        (fixed if len(values) == 1 else swept)[name] = values if len(values) > 1 else values[0]
+    out = []
+    for combo in itertools.product(*swept.values()):
+        values = dict(fixed, **dict(zip(swept, combo)))
+        out.append({name: values[name] for name in grid})  # the grid's order: the table's columns
+    out += [dict(fixed, **{k: parse_value(k, v) for k, v in c.items()}) for c in cells]
+    seen, unique = set(), []
+    for c in out:
+        key = cell_key(c)
+        if key not in seen:
+            seen.add(key)
+            unique.append(c)
+    return unique
+
+
+# --------------------------------------------------------------------------- one cell
+
+
+def _solution(scene, x, t, params):
+    """The exact solution of a cell at positions x and time t: an object with
+    rho, v, P and `window` (lo, hi), or None for scenes without one.  Today
+    `studies.exact_state` (the ideal-gas shock tube, the colliding streams
+    with their wall rarefactions while they are valid); AT MERGE with branch
+    `exact` this becomes `sphpy.exact.solution(scene, x, t, **params)`."""
+    c = dict(params, scene=scene)
+    if scene not in ("shock_tube", "colliding_streams") or (scene == "shock_tube" and c["eos"] != "ideal"):
+        return None
+    if not studies.exact_valid(c, t):
+        return None
+    half = studies.WINDOW * c["width"]
+    return _Solution(window=(-half, half), **{k: v for k, v in studies.exact_state(c, x, t).items() if k != "u"})
+
+
+class _Solution:
+    def __init__(self, rho, v, P, window):
+        self.rho, self.v, self.P, self.window = rho, v, P, window
+
+
+def _simulation_kwargs(cell):
+    return {k: v for k, v in cell.items() if k not in EXTRA}
+
+
+def run_cell(cell):
+    """Run one cell here; returns its row (a dict of `RESULTS`; the parameters
+    are the caller's).  A numerical failure, a rejected parameter or any other
+    exception is a `failed` row, never an exception."""
+    row = dict.fromkeys(RESULTS, math.nan)
+    row.update(steps=0, t=0.0, order_changes=0, flags="", failure="", message="")
+    scene = cell.get("scene", "shock_tube")
+    until = cell["until"] if cell.get("until") is not None else _end_time(scene)
+    error = None
+    t0 = time.perf_counter()
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            sim = Simulation(**_simulation_kwargs(cell))
+    except Exception as e:  # a rejected parameter (or a bug): the cell's failure
+        row.update(wall_time=time.perf_counter() - t0, status=studies.FAILED,
+                   failure=getattr(e, "quantity", None) or type(e).__name__, message=str(e))
+        return row
+    e0, p0 = sim.energy()[2], sim.momentum()
+    # momentum scale: the momentum of the whole mass moving with the energy E0
+    p_scale = math.sqrt(2.0 * float(np.sum(sim.m)) * abs(e0)) or 1.0
+    energy_error = momentum_error = 0.0
+    try:
+        while sim.t < until:
+            sim.step(t_stop=until)
+            energy_error = max(energy_error, abs(sim.energy()[2] - e0) / abs(e0))
+            momentum_error = max(momentum_error, abs(sim.momentum() - p0) / p_scale)
+    except sphpy.NumericalError as e:
+        error = dict(quantity=e.quantity, message=str(e))
+    except Exception as e:  # a bug: recorded as the cell's failure, named by its class
+        error = dict(quantity=type(e).__name__, message=str(e))
+    row.update(wall_time=time.perf_counter() - t0, steps=sim.steps, t=sim.t,
+               order_changes=sim.order_changes, energy_error=energy_error,
+               momentum_error=momentum_error)
+    x, rho = np.array(sim.x), np.array(sim.rho)
+    exact = _solution(scene, x, sim.t, sim.params) if np.all(np.isfinite(rho)) else None
+    if exact is not None:
+        mask = sphpy.exact.window(x, *exact.window)
+        ex = dict(rho=exact.rho, v=exact.v, P=exact.P)
+        got = dict(rho=rho, v=np.array(sim.v), P=np.array(sim.P))
+        row.update(l1_rho=sphpy.exact.l1(rho, ex["rho"], mask), l2_rho=sphpy.exact.l2(rho, ex["rho"], mask),
+                   linf_rho=sphpy.exact.linf(rho, ex["rho"], mask),
+                   l1_v=sphpy.exact.l1(got["v"], ex["v"], mask), l1_P=sphpy.exact.l1(got["P"], ex["P"], mask),
+                   tv_excess=studies.excess_tv(rho[mask], ex["rho"][mask]))
+    run = dict(status="failed" if error else "completed", error=error, order_changes=sim.order_changes,
+               energy_error=energy_error, case=dict(eos=sim.params["eos"]))
+    if math.isfinite(row["tv_excess"]):
+        run["tv_excess"] = row["tv_excess"]
+    cls, flags = studies.classify(run)
+    row["status"] = cls
+    if error:
+        row.update(failure=flags, message=error["message"])
+    else:
+        row["flags"] = flags
+    sim.close()
+    return row
+
+
+def _timeout_row(timeout):
+    row = dict.fromkeys(RESULTS, math.nan)
+    row.update(wall_time=float(timeout), steps="", t="", order_changes="", status=TIMEOUT_STATUS,
+               flags="", failure="wall_time",
+               message=f"no result within {timeout:g} s: the cell's process was killed")
+    return row
+
+
+# --------------------------------------------------------------------------- worker processes
+
+
+def _serve(rfd, wfd):
+    """A runner's child: answer each cell received with its row, until EOF.
+    It ends with its parent (a watchdog thread: a stuck C call does not keep
+    an orphan alive)."""
+    import signal
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent stops us; no traceback on Ctrl-C
+    parent = os.getppid()
+
+    def watchdog():
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(1)
+
+    threading.Thread(target=watchdog, daemon=True).start()
+    inbox, outbox = Connection(rfd, writable=False), Connection(wfd, readable=False)
+    outbox.send("ready")
+    while True:
+        try:
+            cell = inbox.recv()
+        except EOFError:
+            return
+        outbox.send(run_cell(cell))
+
+
+class _Runner:
+    """A child process that runs cells one at a time (OMP_NUM_THREADS=1),
+    killed and replaced when a cell exceeds its time limit."""
+
+    def __init__(self):
+        self.proc = None
+
+    def _start(self):
+        to_child, from_parent = os.pipe()
+        to_parent, from_child = os.pipe()
+        env = dict(os.environ, OMP_NUM_THREADS="1")
+        code = f"from sphpy.sweeps import _serve; _serve({to_child}, {from_child})"
+        with _runners_lock:  # a stopping sweep starts no process (_close_runners)
+            if _stop.is_set():
+                raise _Stopped()
+            self.proc = subprocess.Popen([sys.executable, "-c", code], env=env, stdin=subprocess.DEVNULL,
+                                         pass_fds=(to_child, from_child))
+        os.close(to_child)
+        os.close(from_child)
+        self.outbox = Connection(from_parent, readable=False)
+        self.inbox = Connection(to_parent, writable=False)
+        if self.inbox.recv() != "ready":  # the child's import time is no cell's
+            raise RuntimeError("sweep worker did not start")
+
+    def run(self, cell, timeout):
+        if self.proc is None or self.proc.poll() is not None:
+            self._start()
+        self.outbox.send(cell)
+        try:
+            if self.inbox.poll(timeout):
+                return self.inbox.recv()
+        except (EOFError, OSError):  # the child died under the cell (a crash in C)
+            code = self.proc.wait() if self.proc is not None else None
+            self.close()
+            row = dict.fromkeys(RESULTS, math.nan)
+            row.update(steps="", t="", order_changes="", status=studies.FAILED, flags="",
+                       failure="process", message=f"the cell's process died (exit status {code})")
+            return row
+        self.close()
+        return _timeout_row(timeout)
+
+    def close(self):
+        proc, self.proc = self.proc, None
+        if proc is not None:
+            proc.kill()
+            proc.wait()
+            self.inbox.close()
+            self.outbox.close()
+
+
+_local = threading.local()
+_runners = []
+_runners_lock = threading.Lock()
+#: Set when a local sweep stops (done or interrupted): its pool threads start no more cells.
+_stop = threading.Event()
+
+
+class _Stopped(Exception):
+    pass
+
+
+def _thread_runner():
+    runner = getattr(_local, "runner", None)
+    if runner is None:
+        runner = _local.runner = _Runner()
+        with _runners_lock:
+            _runners.append(runner)
+    return runner
+
+
+def _run_in_runner(cell, timeout):
+    """One cell in this thread's runner (a local pool thread or a Dask task)."""
+    return _thread_runner().run(cell, timeout)
+
+
+def _close_runners():
+    with _runners_lock:
+        for runner in _runners:
+            runner.close()
+        _runners.clear()
+    _local.__dict__.pop("runner", None)
+
+
+# --------------------------------------------------------------------------- the table
+
+
+def _format(value):
+    if value is None:
+        return "None"
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)
+
+
+def _parse_result(name, text):
+    if name in ("status", "flags", "failure", "message"):
+        return text
+    if text == "":
+        return None
+    if name in ("steps", "order_changes"):
+        return int(text)
+    return float(text)
+
+
+class _Table:
+    """The CSV table: the rows already there (a trailing partial line
+    dropped), and whole rows appended with one write call and fsync."""
+
+    def __init__(self, path, names):
+        self.path = path
+        self.rows = []
+        header = list(names) + list(RESULTS)
+        if os.path.exists(path) and os.path.getsize(path) > 0:
+            self._drop_partial_line()
+            with open(path, newline="") as f:
+                reader = csv.reader(f)
+                existing = next(reader)
+                if set(existing) != set(header):
+                    raise ValueError(f"{path} has the columns {','.join(existing)}; this sweep's are "
+                                     f"{','.join(header)}: give another --out")
+                header = existing
+                for fields in reader:
+                    self.rows.append(dict(zip(header, fields)))
+            self.header = header
+            self.fd = os.open(path, os.O_WRONLY | os.O_APPEND)
+        else:
+            self.header = header
+            self.fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_APPEND, 0o644)
+            self._write(header)
+        self.names = [h for h in self.header if h not in RESULTS]
+
+    def _drop_partial_line(self):
+        with open(self.path, "rb+") as f:
+            data = f.read()
+            if not data.endswith(b"\n"):
+                f.truncate(data.rfind(b"\n") + 1)
+
+    def _write(self, fields):
+        buf = io.StringIO()
+        csv.writer(buf, lineterminator="\n").writerow(fields)
+        os.write(self.fd, buf.getvalue().encode())
+        os.fsync(self.fd)
+
+    def keys(self):
+        return {cell_key({k: v for k, v in r.items() if k in self.names and v != ""}) for r in self.rows}
+
+    def append(self, cell, row):
+        values = dict(row, **cell)
+        fields = [_format(values[h]) if h in values else "" for h in self.header]
+        self._write(fields)
+        self.rows.append(dict(zip(self.header, fields)))
+
+    def close(self):
+        os.close(self.fd)
+
+
+def read_table(path):
+    """The rows of a sweep table, typed: parameters as their types (absent:
+    not in the row's dict), results as numbers or strings."""
+    with open(path, newline="") as f:
+        reader = csv.reader(f)
+        header = next(reader)
+        lines = list(reader)
+    data = open(path, "rb").read()
+    if not data.endswith(b"\n") and lines:  # a row being written: not yet a row
+        lines.pop()
+    return [_typed_row(dict(zip(header, fields))) for fields in lines]
+
+
+def _typed_row(raw):
+    out = {}
+    for name, text in raw.items():
+        if name in RESULTS:
+            out[name] = _parse_result(name, text)
+        elif text != "":
+            out[name] = parse_value(name, text)
+    return out
+
+
+# --------------------------------------------------------------------------- the sweep
+
+
+def _names(cells):
+    names = []
+    for c in cells:
+        names += [k for k in c if k not in names]
+    return names
+
+
+def sweep(out, scheduler=None, workers=None, cells=(), timeout=TIMEOUT, **grid):
+    """Run every cell of the grid (and `cells`) not yet in the table `out`;
+    returns the rows of all these cells, typed (`read_table`), in grid order.
+    `scheduler`: None (a local pool of `workers` processes, default the
+    cores), "tcp://HOST:PORT" or a `dask.distributed.Client`."""
+    todo_all = grid_cells(grid, cells)
+    if not todo_all:
+        raise ValueError("the sweep has no cell")
+    timeout = float(timeout)
+    if not timeout > 0:
+        raise ValueError(f"invalid timeout={timeout!r}: must be > 0")
+    table = _Table(out, _names(todo_all))
+    try:
+        done = table.keys()
+        todo = [c for c in todo_all if cell_key(c) not in done]
+        if todo:
+            _execute(table, todo, scheduler, workers, timeout, already=len(todo_all) - len(todo))
+    finally:
+        table.close()
+    rows = {cell_key({k: v for k, v in r.items() if k in table.names and v != ""}): r for r in table.rows}
+    return [_typed_row(rows[cell_key(c)]) for c in todo_all]
+
+
+def _progress(total, already):
+    from tqdm import tqdm
+    bar = tqdm(total=total + already, initial=already, unit="cell", desc="sweep", file=sys.stderr,
+               mininterval=0.5)
+    return bar
+
+
+def _execute(table, todo, scheduler, workers, timeout, already):
+    bar = _progress(len(todo), already)
+    failed = 0
+
+    def record(cell, row):
+        nonlocal failed
+        table.append(cell, row)
+        failed += row["status"] in (studies.FAILED, TIMEOUT_STATUS)
+        bar.update(1)
+        bar.set_postfix(done=bar.n, failed=failed, left=bar.total - bar.n, refresh=False)
+
+    try:
+        if scheduler is None:
+            _local_pool(todo, workers, timeout, record)
+        else:
+            _dask(todo, scheduler, timeout, record)
+    finally:
+        bar.close()
+
+
+def _local_pool(todo, workers, timeout, record):
+    workers = (os.cpu_count() or 1) if workers is None else int(workers)
+    if workers < 1:
+        raise ValueError(f"invalid workers={workers}: must be >= 1")
+    _stop.clear()
+    pool = concurrent.futures.ThreadPoolExecutor(max_workers=min(workers, len(todo)))
+    try:
+        futures = {pool.submit(_run_in_runner, c, timeout): c for c in todo}
+        for f in concurrent.futures.as_completed(futures):
+            record(futures[f], f.result())
+    finally:
+        _stop.set()
+        pool.shutdown(wait=False, cancel_futures=True)
+        _close_runners()  # an interrupted sweep: its cells' processes end with it
+        pool.shutdown(wait=True)
+
+
+def _dask_task(cell, timeout):
+    """A Dask task: one cell in this Dask worker's runner (killed at the time
+    limit like a local one); the row goes back to the client, which writes it."""
+    return _run_in_runner(cell, timeout)
+
+
+def _dask(todo, scheduler, timeout, record):
+    try:
+        from dask.distributed import Client, as_completed
+    except ImportError:
+        raise ImportError("a sweep on a Dask scheduler needs dask.distributed: pip install sphpy[dask]") from None
+    client = Client(scheduler) if isinstance(scheduler, str) else scheduler
+    try:
+        futures = {}
+        for c in todo:
+            futures[client.submit(_dask_task, c, timeout, pure=False)] = c
+        try:
+            for f in as_completed(futures):
+                record(futures[f], f.result())
+        finally:
+            client.cancel(list(futures))
+    finally:
+        if client is not scheduler:
+            client.close()
+
+
+# --------------------------------------------------------------------------- the command
+
+
+def _assignment(text):
+    name, sep, values = text.partition("=")
+    if not sep or not name:
+        raise ValueError(f"expected NAME=V1,V2,... got {text!r}")
+    return name, values.split(",")
+
+
+def main(argv=None, prog="sphpy sweep"):
+    import argparse
+    parser = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n\n")[0])
+    parser.add_argument("--out", required=True, metavar="FILE.csv", help="the table (appended; resumed)")
+    parser.add_argument("--scheduler", metavar="ADDR", help="a Dask scheduler, tcp://HOST:PORT")
+    parser.add_argument("--workers", type=int, metavar="N", help="local worker processes (default: the cores)")
+    parser.add_argument("--timeout", type=float, default=TIMEOUT, metavar="S",
+                        help=f"time limit of one cell in seconds ({TIMEOUT:g})")
+    parser.add_argument("--cell", action="append", default=[], metavar="NAME=V,NAME=V",
+                        help="an explicit cell (repeatable): one value per name")
+    parser.add_argument("grid", nargs="*", metavar="NAME=V1,V2,...")
+    args = parser.parse_args(argv)
+    try:
+        grid = dict(_assignment(a) for a in args.grid)
+        cells = []
+        for text in args.cell:
+            cell = {}
+            for part in text.split(","):
+                name, values = _assignment(part)
+                cell[name] = values[0]
+            cells.append(cell)
+        rows = sweep(args.out, scheduler=args.scheduler, workers=args.workers, cells=cells,
+                     timeout=args.timeout, **grid)
+    except (ValueError, ImportError) as e:
+        print(f"{prog}: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"{prog}: interrupted; the table keeps every finished cell (run again to resume)",
+              file=sys.stderr)
+        return 130
+    counts = {s: sum(r["status"] == s for r in rows) for s in STATUSES}
+    print(f"{args.out}: {len(rows)} cells: " + ", ".join(f"{n} {s}" for s, n in counts.items()))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

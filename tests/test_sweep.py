@@ -1,0 +1,160 @@
+"""Tests of sphpy.sweep / `sphpy sweep` (sphpy/sweeps.py): the grid, the
+table, failures and timeouts as rows, resuming after SIGINT, and the same
+rows locally, on a real Dask LocalCluster and serially, also after a Dask
+worker process is killed mid-sweep."""
+
+import collections
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import pytest
+
+import sphpy
+from sphpy import studies, sweeps
+
+#: A cheap cell: Sod, ideal gas, to t = 0.2 (a few ms at N <= 180).
+SOD = dict(scene="shock_tube", eos="ideal", until=0.2)
+
+
+def _results(rows):
+    """Rows without their wall time (the one column that may differ)."""
+    return [{k: v for k, v in r.items() if k != "wall_time"} for r in rows]
+
+
+def _counts(path, names):
+    """How many times each cell (its parameters) appears in the table."""
+    return collections.Counter(sweeps.cell_key({k: v for k, v in r.items() if k in names})
+                               for r in sweeps.read_table(path))
+
+
+def test_grid_product_and_explicit_cells():
+    cells = sweeps.grid_cells(dict(scene="shock_tube", n=[90, "180"], cfl=["0.1", 1]),
+                              cells=[dict(n=45, integrator="euler"), dict(n="90", cfl=0.1)])
+    assert cells == [dict(scene="shock_tube", n=90, cfl=0.1), dict(scene="shock_tube", n=90, cfl=1.0),
+                     dict(scene="shock_tube", n=180, cfl=0.1), dict(scene="shock_tube", n=180, cfl=1.0),
+                     dict(scene="shock_tube", n=45, integrator="euler")]   # the repeated cell once
+    assert sweeps.parse_value("smoothing_length", "None") is None
+    assert sweeps.cell_key(dict(cfl=1, n=90.0)) == sweeps.cell_key(dict(n="90", cfl="1.0"))
+    for bad in (dict(nn=[1]), dict(n=["1.5"]), dict(cfl=["fast"]), dict(n=[True])):
+        with pytest.raises(ValueError):
+            sweeps.grid_cells(bad)
+
+
+def test_table_columns_and_a_failing_cell(tmp_path):
+    out = tmp_path / "t.csv"
+    rows = sphpy.sweep(str(out), workers=2, n=[90, 180], integrator="euler", cells=[dict(cfl=2.0)], **SOD)
+    with open(out) as f:
+        header = f.readline().strip().split(",")
+    assert header == ["n", "integrator", "scene", "eos", "until", "cfl"] + list(sweeps.RESULTS)
+    assert len(rows) == 3
+    ok, failed = rows[0], rows[2]
+    assert ok["status"] == studies.OSCILLATING and ok["flags"] == "M"   # euler's ringing (stability map)
+    assert 0 < ok["l1_rho"] < 0.05 and ok["steps"] > 0 and ok["t"] == 0.2
+    for name in ("l2_rho", "linf_rho", "l1_v", "l1_P", "energy_error", "momentum_error"):
+        assert ok[name] >= 0, name
+    assert failed["cfl"] == 2.0 and failed["status"] == studies.FAILED
+    assert failed["failure"] == "u" and "negative internal energy" in failed["message"]
+    assert failed["t"] < 0.2
+
+
+def test_a_cell_past_its_time_limit_is_a_timeout_row(tmp_path):
+    out = tmp_path / "t.csv"
+    t0 = time.perf_counter()
+    # N = 1e6 to t = 1: minutes of work; the limit 1 s (plus the worker's start)
+    rows = sphpy.sweep(str(out), workers=1, timeout=1.0, n=[1_000_000, 90], **SOD)
+    assert time.perf_counter() - t0 < 20   # the worker start (~0.5 s) and 1 s, not the run
+    big, small = rows
+    assert big["status"] == sweeps.TIMEOUT_STATUS and big["failure"] == "wall_time"
+    assert small["status"] == studies.STABLE   # the next cell runs in a fresh process
+
+
+def test_partial_last_line_is_dropped_and_done_cells_skipped(tmp_path):
+    out = tmp_path / "t.csv"
+    sphpy.sweep(str(out), workers=1, n=[45, 90], **SOD)
+    with open(out, "a") as f:
+        f.write("shock_tube,ideal,0.2,180,0.01")   # a writer killed mid-row
+    rows = sphpy.sweep(str(out), workers=1, n=[45, 90, 180], **SOD)
+    assert [r["n"] for r in rows] == [45, 90, 180]
+    counts = _counts(out, ("scene", "eos", "until", "n"))
+    assert len(counts) == 3 and set(counts.values()) == {1}
+    with pytest.raises(ValueError, match="columns"):
+        sphpy.sweep(str(out), workers=1, n=45, cfl=0.2, **SOD)
+
+
+def test_cli_resumes_after_sigint(tmp_path):
+    out = tmp_path / "t.csv"
+    # 16 cells of about 0.1-0.3 s each on 2 workers
+    args = [sys.executable, "-m", "sphpy", "sweep", "--out", str(out), "--workers", "2",
+            "scene=shock_tube", "eos=ideal", "until=0.2", "n=540,720", "integrator=rk2,leapfrog",
+            "cfl=0.1,0.15,0.2,0.25"]
+    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 60
+    while time.time() < deadline and (not out.exists() or len(sweeps.read_table(out)) < 3):
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 130, err
+    before = len(sweeps.read_table(out))
+    assert 3 <= before < 16
+    done = subprocess.run(args, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    counts = _counts(out, ("scene", "eos", "until", "n", "integrator", "cfl"))
+    assert len(counts) == 16 and set(counts.values()) == {1}
+    print(f"resume: {before} cells before the interruption, {16 - before} after, "
+          f"{len(sweeps.read_table(out))} rows")
+
+
+def test_cli_refuses_bad_input(tmp_path, capsys):
+    assert sweeps.main(["--out", str(tmp_path / "t.csv"), "nn=1,2"]) == 2
+    assert "unknown sweep parameter 'nn'" in capsys.readouterr().err
+    assert sweeps.main(["--out", str(tmp_path / "t.csv"), "n"]) == 2
+    assert not (tmp_path / "t.csv").exists()
+
+
+# --------------------------------------------------------------------------- Dask
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    from dask import distributed  # the `dask` extra, installed for the tests (bootstrap.sh)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None) as c:
+        with distributed.Client(c) as client:
+            yield client
+
+
+def test_same_rows_locally_on_dask_and_serially(tmp_path, cluster):
+    grid = dict(n=[90, 180], integrator=["euler", "rk2", "leapfrog"], **SOD)
+    local = sphpy.sweep(str(tmp_path / "local.csv"), workers=2, **grid)
+    dask = sphpy.sweep(str(tmp_path / "dask.csv"), scheduler=cluster, **grid)
+    address = sphpy.sweep(str(tmp_path / "address.csv"), scheduler=cluster.scheduler.address, **grid)
+    serial = [dict(c, **sweeps.run_cell(c)) for c in sweeps.grid_cells(grid)]
+    assert _results(local) == _results(dask) == _results(address) == _results(serial)
+
+
+def test_sweep_survives_a_killed_dask_worker(tmp_path, cluster):
+    out = tmp_path / "t.csv"
+    cells = dict(n=[540, 720], integrator=["rk2", "leapfrog"], cfl=[0.1, 0.15, 0.2], **SOD)
+    killed = []
+
+    def kill_one():
+        deadline = time.time() + 60
+        while time.time() < deadline and (not out.exists() or len(sweeps.read_table(out)) < 2):
+            time.sleep(0.05)
+        pid = next(iter(cluster.run(os.getpid).values()))
+        os.kill(pid, signal.SIGKILL)
+        killed.append(pid)
+
+    killer = threading.Thread(target=kill_one)
+    killer.start()
+    rows = sphpy.sweep(str(out), scheduler=cluster, **cells)
+    killer.join()
+    assert killed
+    assert len(rows) == 12
+    counts = _counts(out, ("scene", "eos", "until", "n", "integrator", "cfl"))
+    assert len(counts) == 12 and set(counts.values()) == {1}
+    assert all(r["status"] == studies.STABLE for r in rows)
