@@ -27,10 +27,16 @@ or, from Python, `make_figures(out_dir, quick=False, jobs=2)`.  Files
     pairing.png                  the smallest neighbour separation of a perturbed lattice against eta
     studies.json                 the numbers behind the last five (and the run descriptions), the
                                  lattice bias table
+    stability_cfl.csv, stability_viscosity.csv, work_precision.csv
+                                 the sweep tables (sphpy.sweeps) the maps and the chart are drawn
+                                 from, one row per run
 
 Every run is described in its figure's title or caption (scene, EOS, N, box,
 end time, integrator and parameters).  The runs, their diagnostics and the
-classification rules of the stability maps are in `sphpy.studies`.
+classification rules of the stability maps are in `sphpy.studies`; the maps
+and the work-precision chart are sweeps (`sphpy.sweeps`), and `fig_front` and
+`fig_atlas` draw the work-precision front and a stability atlas from any
+sweep table.
 `quick=True` makes small versions of every figure (same files) for tests.
 The runs go to `jobs` worker processes.  Matplotlib is used through its
 object API with the Agg canvas, so no global matplotlib state is touched.
@@ -54,8 +60,10 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from . import studies as S
+from . import sweeps
 
-__all__ = ["FIGURES", "SUMMARY", "make_figures", "make_density_timing_figure", "main"]
+__all__ = ["FIGURES", "SUMMARY", "TABLES", "make_figures", "make_density_timing_figure", "fig_front",
+           "fig_atlas", "main"]
 
 FIGURES = (
     "fig1_sod_t0_density.png",
@@ -84,7 +92,7 @@ SPH = dict(color="k", zorder=3)
 DPI = 110
 LABELS = {"rho": r"density $\rho$", "v": "velocity $v$", "u": "internal energy $u$",
           "P": "pressure $P$", "h": "smoothing length $h$"}
-CLASS_COLOURS = ("#4daf4a", "#ff9f1c", "#d7191c")  # stable, oscillating, failed
+CLASS_COLOURS = ("#4daf4a", "#ff9f1c", "#d7191c", "#7f7f7f")  # stable, oscillating, failed, timeout
 
 
 # --------------------------------------------------------------------------- helpers
@@ -243,33 +251,31 @@ def _tasks(quick):
         else:
             tasks.append((key, S.run_case, (c,), dict(keep_state=True, **kw), S._cost(c)))
     tasks += _timing_tasks(quick)
-    wp, wp_info = S.work_precision_cases(quick)
-    for i, c in enumerate(wp):
-        tasks.append((("wp", i), S.run_case, (c,), {}, S._cost(c)))
-    cfl_cases, cfl_grid = S.stability_cfl_cases(quick)
-    for i, c in enumerate(cfl_cases):
-        tasks.append((("cfl", i), S.run_case, (c,), {}, S._cost(c)))
-    visc_cases, visc_grid = S.stability_viscosity_cases(quick)
-    for i, c in enumerate(visc_cases):
-        tasks.append((("visc", i), S.run_case, (c,), {}, S._cost(c)))
     ks_cases, ks_grid = S.kernel_study_cases(quick)
     for i, c in enumerate(ks_cases):
         tasks.append((("ks", i), S.run_case, (c,), {}, S._cost(c)))
     pair_cases, pair_grid = S.pairing_cases(quick)
     for i, c in enumerate(pair_cases):
         tasks.append((("pair", i), S.run_pairing, (c,), {}, 1e3 * c["n"] * c["until"]))
-    return tasks, dict(wp=wp_info, cfl=cfl_grid, visc=visc_grid, ks=ks_grid, pair=pair_grid)
+    return tasks, dict(ks=ks_grid, pair=pair_grid)
 
 
-def _second_tasks(quick, recommended, best):
+def _second_tasks(quick, recommended):
     """The runs that need the kernel study's answers: the order fits at each
-    kernel's recommended eta and the best kernel's work-precision curve."""
-    tasks = [(("ko", i), S.run_case, (c,), {}, S._cost(c))
-             for i, c in enumerate(S.kernel_order_cases(recommended, quick))]
-    if best is not None:
-        wp, _ = S.work_precision_cases(quick, best=best)
-        tasks += [(("wpb", i), S.run_case, (c,), {}, S._cost(c)) for i, c in enumerate(wp)]
-    return tasks
+    kernel's recommended eta."""
+    return [(("ko", i), S.run_case, (c,), {}, S._cost(c))
+            for i, c in enumerate(S.kernel_order_cases(recommended, quick))]
+
+
+#: The sweep tables of the stability maps and the work-precision chart (in out_dir).
+TABLES = {"cfl": "stability_cfl.csv", "visc": "stability_viscosity.csv", "wp": "work_precision.csv"}
+
+
+def _sweep(path, cases, jobs):
+    """The cases as one sweep (`sphpy.sweeps`) into the table at `path`, the
+    most expensive first (for the balance of the pool); returns its rows."""
+    cells = [S.sweep_cell(c) for c in sorted(cases, key=lambda c: -S._cost(c))]
+    return sweeps.sweep(path, workers=jobs, cells=cells)
 
 
 def _runs(res, tag):
@@ -546,18 +552,19 @@ def _wp_style(key):
     return (f"{integ}, C engine, {kernel} $\\eta$={eta:g} (the kernel study's best)", "C4", "^", "-")
 
 
-def work_precision_series(results):
-    """{series key: dict(n, l1, wall, steps, order, ...)}.  The orders are
-    least-squares fits over the N that every series has (so that the C and
-    numpy series are fitted over the same range)."""
+def work_precision_series(rows):
+    """{series key: dict(n, l1, wall, steps, order, ...)} from the rows of
+    the work-precision sweep.  The orders are least-squares fits over the N
+    that every series has (so that the C and numpy series are fitted over
+    the same range)."""
     out = {}
-    for r in results:
-        k = S.series_key(r["case"])
+    for r in rows:
+        k = S.series_key(r)
         d = out.setdefault(k, dict(n=[], l1=[], wall=[], steps=[], status=[]))
-        d["n"].append(r["case"]["n"])
-        d["l1"].append(r.get("l1", math.nan))
+        d["n"].append(r["n"])
+        d["l1"].append(r["l1_rho"] if r["status"] in S.COMPLETED else math.nan)
         d["wall"].append(r["wall_time"])
-        d["steps"].append(r.get("steps", 0))
+        d["steps"].append(r["steps"])
         d["status"].append(r["status"])
     common = sorted(set.intersection(*(set(d["n"]) for d in out.values()))) if out else []
     for d in out.values():
@@ -615,8 +622,9 @@ def fig_work_precision(path, series, bias_table):
     agree = {i: series.get(_wp_key(i, "python"), {}).get("engine_rel_diff", math.nan) for i in ("rk2", "euler")}
     bias = bias_table["one_plus_b"]["cubic_spline"]["1.3"]
     caption = ("L1 = mean |rho - rho_exact| over the particles with -0.4 < x < 0.4 at t = 0.2 (exact Riemann "
-               "solution). Wall time: construction and run of one simulation in a worker process (2 workers "
-               "on 2 cores, shared with other jobs), the median of repeats for runs under 0.05 s. The numpy "
+               "solution). Wall time: construction and run of one simulation, with the energy checked after every "
+               "step, in a sweep worker process (sphpy.sweeps: 2 workers on 2 cores, shared with other jobs), "
+               "one run per point: the smallest are noisy. The numpy "
                f"twin's errors agree with the C engine's to {agree['rk2']:.1e} (relative, rk2) and "
                f"{agree['euler']:.1e} (euler, whose growing instability amplifies round-off). Masses: the "
                "lattice rule m = rho0 dx/(1+b) (the default) starts every uniform state at its density; the "
@@ -780,22 +788,18 @@ def fig_pairing(path, pairing, runs):
 # --------------------------------------------------------------------------- stability maps
 
 
-def _class_index(r):
-    return S.CLASSES.index(S.classify(r)[0])
-
-
-def _map_panel(ax, grid_results, xs, ys, xlabel, ylabel, title):
-    """One categorical map: grid_results[(iy, ix)] -> run result."""
+def _map_panel(ax, grid_rows, xs, ys, xlabel, ylabel, title):
+    """One categorical map: grid_rows[(iy, ix)] -> sweep row."""
     z = np.full((len(ys), len(xs)), np.nan)
-    for (iy, ix), r in grid_results.items():
-        z[iy, ix] = _class_index(r)
+    for (iy, ix), r in grid_rows.items():
+        z[iy, ix] = sweeps.STATUSES.index(r["status"])
     cmap = ListedColormap(CLASS_COLOURS)
     ax.pcolormesh(np.arange(len(xs) + 1) - 0.5, np.arange(len(ys) + 1) - 0.5, z, cmap=cmap,
-                  vmin=-0.5, vmax=2.5, edgecolors="w", linewidth=0.5)
-    for (iy, ix), r in grid_results.items():
-        flags = S.classify(r)[1]
-        if flags:
-            ax.text(ix, iy, flags, ha="center", va="center", fontsize=6 if len(xs) > 8 else 8)
+                  vmin=-0.5, vmax=len(CLASS_COLOURS) - 0.5, edgecolors="w", linewidth=0.5)
+    for (iy, ix), r in grid_rows.items():
+        text = _cell_text(r)
+        if text:
+            ax.text(ix, iy, text, ha="center", va="center", fontsize=6 if len(xs) > 8 else 8)
     ax.set_xticks(range(len(xs)))
     ax.set_xticklabels([f"{x:g}" for x in xs], fontsize=7, rotation=60 if len(xs) > 8 else 0)
     ax.set_yticks(range(len(ys)))
@@ -803,6 +807,14 @@ def _map_panel(ax, grid_results, xs, ys, xlabel, ylabel, title):
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=8)
+
+
+def _cell_text(r):
+    """What a map cell says: the failing quantity, the oscillation checks
+    that fired, or "t/o" for a timeout."""
+    if r["status"] == sweeps.TIMEOUT_STATUS:
+        return "t/o"
+    return r["failure"] if r["status"] == S.FAILED else r["flags"]
 
 
 def _rules_caption():
@@ -816,23 +828,22 @@ def _rules_caption():
 
 
 def _legend(fig):
-    fig.legend(handles=[Patch(color=c, label=l) for c, l in zip(CLASS_COLOURS, S.CLASSES)],
+    fig.legend(handles=[Patch(color=c, label=l) for c, l in zip(CLASS_COLOURS, sweeps.STATUSES)],
                loc="upper left", fontsize=8, ncol=1, bbox_to_anchor=(0.003, 0.997))
 
 
-def fig_stability_cfl(path, results, grid):
+def fig_stability_cfl(path, rows, grid):
     fig = _figure(5 * len(S.INTEGRATORS), 8.5)
     scenes = ("shock_tube", "colliding_streams")
     for si, scene in enumerate(scenes):
         ns = grid["n"][scene]
         for ii, integ in enumerate(S.INTEGRATORS):
             cells = {}
-            for r in results:
-                c = r["case"]
-                if c["scene"] == scene and c["integrator"] == integ:
-                    cells[(ns.index(c["n"]), grid["cfl"].index(c["cfl"]))] = r
+            for r in rows:
+                if r["scene"] == scene and r["integrator"] == integ:
+                    cells[(ns.index(r["n"]), grid["cfl"].index(r["cfl"]))] = r
             ax = fig.add_subplot(2, len(S.INTEGRATORS), len(S.INTEGRATORS) * si + ii + 1)
-            c0 = next(iter(cells.values()))["case"]
+            c0 = next(iter(cells.values()))
             _map_panel(ax, cells, grid["cfl"], ns, "timestep factor cfl", "N",
                        f"{integ}: " + _short(c0, ["N", "cfl"]))
     _legend(fig)
@@ -841,18 +852,17 @@ def fig_stability_cfl(path, results, grid):
     return _finish(fig, path, title, _rules_caption(), top=0.9, bottom=0.12)
 
 
-def fig_stability_viscosity(path, results, grid):
+def fig_stability_viscosity(path, rows, grid):
     fig = _figure(5 * len(S.INTEGRATORS), 9)
     scenes = ("shock_tube", "colliding_streams")
     for si, scene in enumerate(scenes):
         for ii, integ in enumerate(S.INTEGRATORS):
             cells = {}
-            for r in results:
-                c = r["case"]
-                if c["scene"] == scene and c["integrator"] == integ:
-                    cells[(grid["alpha"].index(c["alpha"]), grid["beta"].index(c["beta"]))] = r
+            for r in rows:
+                if r["scene"] == scene and r["integrator"] == integ:
+                    cells[(grid["alpha"].index(r["alpha"]), grid["beta"].index(r["beta"]))] = r
             ax = fig.add_subplot(2, len(S.INTEGRATORS), len(S.INTEGRATORS) * si + ii + 1)
-            c0 = next(iter(cells.values()))["case"]
+            c0 = next(iter(cells.values()))
             _map_panel(ax, cells, grid["beta"], grid["alpha"], r"viscosity $\beta$", r"viscosity $\alpha$",
                        f"{integ}: " + _short(c0, ["$\\alpha$", "$\\beta$"]))
     _legend(fig)
@@ -879,20 +889,88 @@ def _jsonable(value):
     return value
 
 
-def _map_summary(results):
-    rows = []
-    for r in results:
-        cls, flags = S.classify(r)
-        c = r["case"]
-        row = dict(scene=c["scene"], integrator=c["integrator"], n=c["n"], cfl=c["cfl"], alpha=c["alpha"],
-                   beta=c["beta"], cls=cls, flags=flags, steps=r.get("steps"),
-                   order_changes=r.get("order_changes"), energy_error=r.get("energy_error"),
-                   tv_excess=r.get("tv_excess"), l1=r.get("l1"), state_finite=r.get("state_finite"),
-                   t=r.get("t"), wall_time=r.get("wall_time"))
-        if r.get("error"):
-            row["error"] = r["error"]
-        rows.append(row)
-    return rows
+# --------------------------------------------------------------------------- from any sweep table
+
+#: The accuracies at which the front names its winner (issue 15).
+FRONT_LEVELS = (4e-3, 2.5e-3, 1e-3)
+
+
+def fig_front(path, rows, title, names=None, levels=FRONT_LEVELS):
+    """The work-precision front of sweep rows: L1 of rho against wall time,
+    one curve per configuration (the parameters `names`, default every
+    varying one but n) over N, the Pareto front (`studies.pareto_front`) and
+    the winner at each accuracy of `levels`.  Returns (path, {level: winning
+    row or None})."""
+    names = S.varying_names(rows, exclude=("n",)) if names is None else list(names)
+    configs = {}
+    for r in rows:
+        if r["status"] in S.COMPLETED:
+            configs.setdefault(S.configuration(r, names), []).append(r)
+    fig = _figure(11, 7)
+    ax = fig.add_subplot(1, 1, 1)
+    for i, (label, mine) in enumerate(sorted(configs.items())):
+        mine.sort(key=lambda r: r["n"])
+        ax.loglog([r["wall_time"] for r in mine], [r["l1_rho"] for r in mine], marker="os^vDP"[i % 6],
+                  ms=4, lw=0.8, color=f"C{i % 10}", label=label)
+    front = S.pareto_front(rows)
+    ax.step([r["wall_time"] for r in front], [r["l1_rho"] for r in front], where="post", color="k", lw=2.5,
+            alpha=0.4, zorder=1, label="Pareto front")
+    winners = S.front_winners(rows, levels)
+    for level, r in winners.items():
+        ax.axhline(level, color="0.5", lw=0.6, ls=":")
+        text = "none" if r is None else f"{S.configuration(r, names)}, N={r['n']}: {r['wall_time']:.3g} s"
+        ax.annotate(f"L1 <= {level:g}: {text}", (0.01, level), xycoords=("axes fraction", "data"),
+                    xytext=(0, 2), textcoords="offset points", fontsize=7)
+    ax.set_xlabel("wall time of one run [s]")
+    ax.set_ylabel("L1 density error")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=6, loc="upper right", ncol=2)
+    caption = ("Each point one sweep row that ran to its end time (stable or oscillating); the front: the "
+               "rows no other row beats on both wall time and L1; at each dotted level the fastest row "
+               "reaching it.")
+    return _finish(fig, path, title, caption, top=0.9, bottom=0.12), winners
+
+
+#: How bad each class is, for an atlas cell of several rows (the worst shown).
+_SEVERITY = (S.STABLE, S.OSCILLATING, sweeps.TIMEOUT_STATUS, S.FAILED)
+
+
+def fig_atlas(path, rows, title, row_names=("scene",), column_names=None):
+    """A stability atlas of sweep rows: one row of cells per value of
+    `row_names` (scenes), one column per method (the values of
+    `column_names`, default every other varying parameter), each cell
+    coloured by its worst class over the rows it holds (several N, say) and
+    saying what failed: the failing quantities, the oscillation checks, t/o.
+    Returns (path, {(row label, column label): text})."""
+    row_names = list(row_names)
+    column_names = (S.varying_names(rows, exclude=row_names + ["n"]) if column_names is None
+                    else list(column_names))
+    cells = {}
+    for r in rows:
+        key = (S.configuration(r, row_names), S.configuration(r, column_names))
+        cells.setdefault(key, []).append(r)
+    ys = sorted({k[0] for k in cells})
+    xs = sorted({k[1] for k in cells})
+    fig = _figure(max(6.0, 1.1 * len(xs) + 3), max(3.5, 0.5 * len(ys) + 2.5))
+    ax = fig.add_subplot(1, 1, 1)
+    z = np.full((len(ys), len(xs)), np.nan)
+    texts = {}
+    for (y, x), mine in cells.items():
+        worst = max(mine, key=lambda r: _SEVERITY.index(r["status"]))
+        z[ys.index(y), xs.index(x)] = sweeps.STATUSES.index(worst["status"])
+        text = " ".join(sorted({_cell_text(r) for r in mine if _cell_text(r)}))
+        texts[(y, x)] = text
+        ax.text(xs.index(x), ys.index(y), text, ha="center", va="center", fontsize=7)
+    ax.pcolormesh(np.arange(len(xs) + 1) - 0.5, np.arange(len(ys) + 1) - 0.5, z,
+                  cmap=ListedColormap(CLASS_COLOURS), vmin=-0.5, vmax=len(CLASS_COLOURS) - 0.5,
+                  edgecolors="w", linewidth=0.5)
+    ax.set_xticks(range(len(xs)))
+    ax.set_xticklabels([x.replace(", ", "\n") for x in xs], fontsize=6)
+    ax.set_yticks(range(len(ys)))
+    ax.set_yticklabels(ys, fontsize=7)
+    ax.invert_yaxis()
+    _legend(fig)
+    return _finish(fig, path, title, _rules_caption(), top=0.85, bottom=0.25), texts
 
 
 # --------------------------------------------------------------------------- driver
@@ -935,6 +1013,18 @@ def make_figures(out_dir, quick=False, jobs=2):
     Returns {file name: path}."""
     start = time.perf_counter()
     os.makedirs(out_dir, exist_ok=True)
+    # the stability maps and the work-precision chart: sweeps, their tables fresh in out_dir
+    tables = {key: os.path.join(out_dir, name) for key, name in TABLES.items()}
+    for path in tables.values():
+        if os.path.exists(path):
+            os.remove(path)
+    cfl_cases, cfl_grid = S.stability_cfl_cases(quick)
+    visc_cases, visc_grid = S.stability_viscosity_cases(quick)
+    wp_cases = S.work_precision_cases(quick)[0]
+    cfl = _sweep(tables["cfl"], cfl_cases, jobs)
+    visc = _sweep(tables["visc"], visc_cases, jobs)
+    wp = _sweep(tables["wp"], wp_cases, jobs)
+    sweep_time = time.perf_counter() - start
     tasks, grids = _tasks(quick)
     raw = S.run_tasks([(f, a, kw, cost) for _, f, a, kw, cost in tasks], jobs=jobs)
     res = {key: r for (key, *_), r in zip(tasks, raw)}
@@ -942,10 +1032,12 @@ def make_figures(out_dir, quick=False, jobs=2):
     pairing = S.pairing_summary(_runs(res, "pair"), grids["pair"])
     recommended, best = S.recommend_eta([S._sod_row(r) for r in _runs(res, "ks")], pairing, grids["ks"],
                                         with_best=True)
-    more = _second_tasks(quick, recommended, best)
+    more = _second_tasks(quick, recommended)
     raw2 = S.run_tasks([(f, a, kw, cost) for _, f, a, kw, cost in more], jobs=jobs)
     res.update({key: r for (key, *_), r in zip(more, raw2)})
     raw = raw + raw2
+    if best is not None:  # the best kernel's curve, into the same table
+        wp += _sweep(tables["wp"], S.work_precision_cases(quick, best=best)[0], jobs)
     compute_time = time.perf_counter() - start
 
     crashes = [r for r in raw if isinstance(r, dict) and r.get("status") == "crash"]
@@ -966,18 +1058,16 @@ def make_figures(out_dir, quick=False, jobs=2):
     written[FIGURES[8]] = fig9(p(FIGURES[8]), [res["fig9_0.2"], res["fig9_1"]])
 
     bias_table = S.lattice_bias_table()
-    series = work_precision_series(_runs(res, "wp") + _runs(res, "wpb"))
+    series = work_precision_series(wp)
     written[FIGURES[9]] = fig_work_precision(p(FIGURES[9]), series, bias_table)
-    cfl = [res[k] for k in res if isinstance(k, tuple) and k[0] == "cfl"]
-    written[FIGURES[10]] = fig_stability_cfl(p(FIGURES[10]), cfl, grids["cfl"])
-    visc = [res[k] for k in res if isinstance(k, tuple) and k[0] == "visc"]
-    written[FIGURES[11]] = fig_stability_viscosity(p(FIGURES[11]), visc, grids["visc"])
+    written[FIGURES[10]] = fig_stability_cfl(p(FIGURES[10]), cfl, cfl_grid)
+    written[FIGURES[11]] = fig_stability_viscosity(p(FIGURES[11]), visc, visc_grid)
     study = S.kernel_study_summary(_runs(res, "ks"), _runs(res, "ko"), pairing, quick)
     written["kernels.png"] = fig_kernels(p("kernels.png"), study, pairing)
     written["pairing.png"] = fig_pairing(p("pairing.png"), pairing, _runs(res, "pair"))
 
     summary = dict(
-        quick=quick, jobs=jobs, compute_seconds=compute_time,
+        quick=quick, jobs=jobs, compute_seconds=compute_time, sweep_seconds=sweep_time,
         total_seconds=time.perf_counter() - start,
         rules=dict(energy_tol=S.ENERGY_TOL, tv_tol=S.TV_TOL, window=S.WINDOW),
         density_timing=[t for t in timings if t is not None],
@@ -985,8 +1075,9 @@ def make_figures(out_dir, quick=False, jobs=2):
         lattice_bias_table=bias_table,
         kernel_study=study,
         pairing=pairing,
-        stability_cfl=dict(grid=grids["cfl"], runs=_map_summary(cfl)),
-        stability_viscosity=dict(grid=grids["visc"], runs=_map_summary(visc)),
+        stability_cfl=dict(grid=cfl_grid, table=TABLES["cfl"]),
+        stability_viscosity=dict(grid=visc_grid, table=TABLES["visc"]),
+        work_precision_table=TABLES["wp"],
         figure_runs={k: dict(description=S.description(r["case"]), steps=r.get("steps"),
                              status=r.get("status"), l1=r.get("l1"), energy_error=r.get("energy_error"))
                      for k, r in res.items() if isinstance(k, str) and k.startswith("fig")},
@@ -994,6 +1085,7 @@ def make_figures(out_dir, quick=False, jobs=2):
     with open(p(SUMMARY), "w") as f:
         json.dump(_jsonable(summary), f, indent=1)
     written[SUMMARY] = p(SUMMARY)
+    written.update({name: p(name) for name in TABLES.values()})
     return written
 
 

@@ -103,17 +103,29 @@ def case(scene, n, **kw):
     return c
 
 
-def simulation(c):
-    """The `sphpy.Simulation` of a case (warnings about N not divisible by 9 off)."""
+def simulation_kwargs(c):
+    """The `sphpy.Simulation` keywords of a case (its step limit included)."""
     kw = dict(n=c["n"], width=c["width"], eos=c["eos"], gamma=c["gamma"],
               integrator=c["integrator"], cfl=c["cfl"], alpha=c["alpha"], beta=c["beta"],
               alpha_u=c["alpha_u"], eta=c["eta"], cs=c["cs"], engine=c["engine"],
               kernel=c["kernel"], mass=c["mass"])
     if c.get("max_steps_factor") and c["engine"] == "c":
         kw["max_steps"] = max_steps(c)
+    return kw
+
+
+def simulation(c):
+    """The `sphpy.Simulation` of a case (warnings about N not divisible by 9 off)."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)
-        return sphpy.Simulation(c["scene"], **kw)
+        return sphpy.Simulation(c["scene"], **simulation_kwargs(c))
+
+
+def sweep_cell(c):
+    """A case as a cell of a sweep (`sphpy.sweeps`): scene, end time and the
+    Simulation keywords.  A sweep measures the energy error after every step
+    (`every_step`) and times one run (no `repeat_for`)."""
+    return dict(scene=c["scene"], until=c["until"], **simulation_kwargs(c))
 
 
 def max_steps(c):
@@ -467,6 +479,47 @@ def series_name(key):
     if kernel != "cubic_spline" or eta != 1.3:
         name += f"/{kernel}/eta={eta:g}"
     return name
+
+
+# --------------------------------------------------------------------------- sweep tables
+
+#: The classes of a sweep row that ran to its end time (their errors are the end state's).
+COMPLETED = (STABLE, OSCILLATING)
+
+
+def varying_names(rows, exclude=()):
+    """The parameter columns of sweep rows (`sphpy.sweeps.read_table`) whose
+    value is not the same in every row, in column order, except `exclude`."""
+    from sphpy.sweeps import RESULTS
+    names = []
+    for r in rows:
+        names += [k for k in r if k not in RESULTS and k not in names and k not in exclude]
+    return [k for k in names if len({repr(r.get(k)) for r in rows}) > 1]
+
+
+def configuration(row, names):
+    """The name of a row's configuration: NAME=value for each of `names`."""
+    return ", ".join(f"{k}={row.get(k, 'default')}" for k in names)
+
+
+def pareto_front(rows, cost="wall_time", error="l1_rho"):
+    """The completed rows that no other completed row beats on both cost and
+    error, by increasing cost (so by decreasing error)."""
+    ok = [r for r in rows if r["status"] in COMPLETED and math.isfinite(r[cost])
+          and r[error] is not None and math.isfinite(r[error])]
+    front, lowest = [], math.inf
+    for r in sorted(ok, key=lambda r: (r[cost], r[error])):
+        if r[error] < lowest:
+            front.append(r)
+            lowest = r[error]
+    return front
+
+
+def front_winners(rows, levels, cost="wall_time", error="l1_rho"):
+    """{level: the cheapest completed row with error <= level, or None}: the
+    front's point at each accuracy."""
+    front = pareto_front(rows, cost, error)
+    return {level: next((r for r in front if r[error] <= level), None) for level in levels}
 
 
 def fit_order(ns, errs):

@@ -143,7 +143,7 @@ def grid_cells(grid, cells=()):
         values = [parse_value(name, v) for v in values]
         (fixed if len(values) == 1 else swept)[name] = values if len(values) > 1 else values[0]
     out = []
-    for combo in itertools.product(*swept.values()):
+    for combo in itertools.product(*swept.values()) if grid else ():  # no grid: explicit cells only
         values = dict(fixed, **dict(zip(swept, combo)))
         out.append({name: values[name] for name in grid})  # the grid's order: the table's columns
     out += [dict(fixed, **{k: parse_value(k, v) for k, v in c.items()}) for c in cells]

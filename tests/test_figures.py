@@ -8,6 +8,7 @@
   step, and the binary exits with status 3 and a message for it.
 """
 
+import csv
 import json
 import math
 import os
@@ -18,7 +19,7 @@ import numpy as np
 import pytest
 
 import sphpy
-from sphpy import figures, studies
+from sphpy import figures, studies, sweeps
 from sphpy.io import read_tsv
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -59,12 +60,14 @@ def quick(tmp_path_factory):
     with open(out / figures.SUMMARY) as f:
         summary = json.load(f)
     summary["_extents"] = extents
+    for study in ("stability_cfl", "stability_viscosity"):
+        summary[study]["runs"] = sweeps.read_table(out / summary[study]["table"])
     return out, written, elapsed, summary
 
 
 def test_quick_figures_write_every_file(quick):
     out, written, elapsed, _ = quick
-    expected = set(figures.FIGURES) | {figures.SUMMARY}
+    expected = set(figures.FIGURES) | {figures.SUMMARY} | set(figures.TABLES.values())
     assert set(written) == expected
     for name in expected:
         path = out / name
@@ -105,15 +108,14 @@ def test_every_map_run_is_classified_without_crash(quick):
         runs = summary[study]["runs"]
         assert runs
         for r in runs:
-            assert r["cls"] in studies.CLASSES
-            assert r["state_finite"], r  # the kept state is never garbage
-            if r["cls"] == studies.FAILED:
-                err = r["error"]
-                assert err["numerical"], err
-                assert err["quantity"] in QUANTITIES, err
-                assert r["flags"] == err["quantity"]
+            assert r["status"] in studies.CLASSES   # no timeout, no crash
+            # the kept state is never garbage: its errors are computed only when rho is finite
+            assert math.isfinite(r["l1_rho"]), r
+            if r["status"] == studies.FAILED:
+                assert r["failure"] in QUANTITIES, r   # a NumericalError's quantity
+                assert r["failure"] in r["message"]
     # the quick maps do contain failures (cfl = 2 fails for every integrator)
-    failed = [r for r in summary["stability_cfl"]["runs"] if r["cls"] == studies.FAILED]
+    failed = [r for r in summary["stability_cfl"]["runs"] if r["status"] == studies.FAILED]
     assert {r["integrator"] for r in failed} == set(studies.INTEGRATORS)
 
 
@@ -121,7 +123,7 @@ def _failed_cases(summary):
     cases = []
     for study in ("stability_cfl", "stability_viscosity"):
         for r in summary[study]["runs"]:
-            if r["cls"] == studies.FAILED:
+            if r["status"] == studies.FAILED:
                 cases.append(r)
     return cases
 
@@ -140,7 +142,7 @@ def test_map_failures_raise_named_numerical_errors(quick):
                 sim.step(t_stop=c["until"])
         e = info.value
         assert isinstance(e, (sphpy.NumericalError, sphpy.ConvergenceError, sphpy.TimestepError))
-        assert e.quantity in QUANTITIES and e.quantity == r["error"]["quantity"]
+        assert e.quantity in QUANTITIES and e.quantity == r["failure"]
         if e.quantity not in ("dt", "steps"):
             assert isinstance(e.particle, int) and 0 <= e.particle < c["n"]
             assert f"particle {e.particle}" in str(e)
@@ -214,3 +216,57 @@ def test_run_case_records_failure_and_finite_state():
     assert ok["status"] == "completed" and studies.classify(ok)[0] == studies.STABLE
     assert ok["l1"] < 0.03  # the work-precision study's value at N = 90 is 0.016
     assert math.isfinite(ok["energy_error"]) and ok["energy_error"] < 1e-3
+
+
+# --------------------------------------------------------------------------- from sweep tables
+
+
+def _table(tmp_path, rows):
+    """A sweep table of these rows (results not given are empty), read back."""
+    names = [k for k in rows[0] if k not in sweeps.RESULTS]
+    path = tmp_path / "table.csv"
+    with open(path, "w", newline="") as f:
+        writer = csv.writer(f, lineterminator="\n")
+        writer.writerow(names + list(sweeps.RESULTS))
+        for r in rows:
+            writer.writerow([r.get(k, "") for k in names + list(sweeps.RESULTS)])
+    return sweeps.read_table(path)
+
+
+def _point(integrator, n, wall, l1, status=studies.STABLE, **kw):
+    return dict(dict(scene="shock_tube", integrator=integrator, n=n, wall_time=wall, l1_rho=l1,
+                     status=status), **kw)
+
+
+def test_front_of_a_small_table(tmp_path):
+    rows = _table(tmp_path, [
+        _point("rk2", 100, 0.010, 5.0e-3), _point("rk2", 200, 0.020, 2.6e-3), _point("rk2", 400, 0.050, 1.2e-3),
+        _point("leapfrog", 100, 0.006, 5.1e-3), _point("leapfrog", 200, 0.012, 2.4e-3),
+        _point("leapfrog", 400, 0.030, 1.3e-3),
+        # a failed run's error is its last good state's: never on the front, however cheap
+        _point("euler", 100, 0.001, 1e-4, studies.FAILED, failure="u"),
+        _point("euler", 200, 0.015, 3.0e-3, studies.OSCILLATING, flags="M")])
+    front = [(r["integrator"], r["n"]) for r in studies.pareto_front(rows)]
+    assert front == [("leapfrog", 100), ("rk2", 100), ("leapfrog", 200), ("leapfrog", 400), ("rk2", 400)]
+    path, winners = figures.fig_front(str(tmp_path / "front.png"), rows, "a small front",
+                                      levels=(4e-3, 2.5e-3, 1.25e-3, 1e-3))
+    assert {level: r and (r["integrator"], r["n"]) for level, r in winners.items()} == {
+        4e-3: ("leapfrog", 200), 2.5e-3: ("leapfrog", 200), 1.25e-3: ("rk2", 400), 1e-3: None}
+    assert open(path, "rb").read()[:8] == PNG_MAGIC
+    assert studies.varying_names(rows, exclude=("n",)) == ["integrator"]
+
+
+def test_atlas_of_a_small_table(tmp_path):
+    rows = _table(tmp_path, [
+        _point("rk2", 100, 0.01, 1e-2), _point("rk2", 200, 0.02, 5e-3, studies.OSCILLATING, flags="X"),
+        _point("euler", 100, 0.01, 2e-2, studies.FAILED, failure="u"),
+        _point("euler", 200, 0.01, 2e-2, studies.FAILED, failure="dt"),
+        dict(_point("rk2", 100, 0.01, 1e-2), scene="colliding_streams"),
+        dict(_point("euler", 100, 60.0, "", sweeps.TIMEOUT_STATUS, failure="wall_time"),
+             scene="colliding_streams")])
+    path, texts = figures.fig_atlas(str(tmp_path / "atlas.png"), rows, "a small atlas")
+    assert texts == {("scene=shock_tube", "integrator=rk2"): "X",
+                     ("scene=shock_tube", "integrator=euler"): "dt u",
+                     ("scene=colliding_streams", "integrator=rk2"): "",
+                     ("scene=colliding_streams", "integrator=euler"): "t/o"}
+    assert open(path, "rb").read()[:8] == PNG_MAGIC

@@ -37,6 +37,7 @@ def test_grid_product_and_explicit_cells():
     assert cells == [dict(scene="shock_tube", n=90, cfl=0.1), dict(scene="shock_tube", n=90, cfl=1.0),
                      dict(scene="shock_tube", n=180, cfl=0.1), dict(scene="shock_tube", n=180, cfl=1.0),
                      dict(scene="shock_tube", n=45, integrator="euler")]   # the repeated cell once
+    assert sweeps.grid_cells({}, cells=[dict(n=45)]) == [dict(n=45)]   # no grid: no default cell
     assert sweeps.parse_value("smoothing_length", "None") is None
     assert sweeps.cell_key(dict(cfl=1, n=90.0)) == sweeps.cell_key(dict(n="90", cfl="1.0"))
     for bad in (dict(nn=[1]), dict(n=["1.5"]), dict(cfl=["fast"]), dict(n=[True])):
