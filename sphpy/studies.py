@@ -209,7 +209,13 @@ def exact_state(c, x, t):
 
 
 def exact_valid(c, t):
-    """True while the wall rarefactions have not met the central shocks."""
+    """True while the exact solution in the box is the one `exact_state`
+    gives: Sod until its outer waves reach the walls, the streams while the
+    wall rarefactions have not met the central shocks."""
+    if c["scene"] == "shock_tube":
+        s = exact.sod(np.zeros(1), t, c["gamma"])
+        half = 0.5 * c["width"]
+        return s.position(s.left_head_speed) > -half and s.position(s.right_head_speed) < half
     if c["scene"] != "colliding_streams":
         return True
     s = exact.colliding_streams(np.zeros(1), t, 1.0, stream_speed(c),

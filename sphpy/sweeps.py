@@ -202,13 +202,14 @@ def run_cell(cell):
                    failure=getattr(e, "quantity", None) or type(e).__name__, message=str(e))
         return row
     e0, p0 = sim.energy()[2], sim.momentum()
+    e_scale = abs(e0) or 1.0  # (a gas with no energy at all: the absolute error)
     # momentum scale: the momentum of the whole mass moving with the energy E0
-    p_scale = math.sqrt(2.0 * float(np.sum(sim.m)) * abs(e0)) or 1.0
+    p_scale = math.sqrt(2.0 * float(np.sum(sim.m)) * e_scale)
     energy_error = momentum_error = 0.0
     try:
         while sim.t < until:
             sim.step(t_stop=until)
-            energy_error = max(energy_error, abs(sim.energy()[2] - e0) / abs(e0))
+            energy_error = max(energy_error, abs(sim.energy()[2] - e0) / e_scale)
             momentum_error = max(momentum_error, abs(sim.momentum() - p0) / p_scale)
     except sphpy.NumericalError as e:
         error = dict(quantity=e.quantity, message=str(e))

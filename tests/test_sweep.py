@@ -4,6 +4,7 @@ rows locally, on a real Dask LocalCluster and serially, also after a Dask
 worker process is killed mid-sweep."""
 
 import collections
+import math
 import os
 import signal
 import subprocess
@@ -159,3 +160,12 @@ def test_sweep_survives_a_killed_dask_worker(tmp_path, cluster):
     counts = _counts(out, ("scene", "eos", "until", "n", "integrator", "cfl"))
     assert len(counts) == 12 and set(counts.values()) == {1}
     assert all(r["status"] == studies.STABLE for r in rows)
+
+
+def test_errors_only_where_the_exact_solution_holds():
+    # Sod, gamma 5/3, L = 1: the right shock (speed 1.84) reaches the wall at t = 0.27
+    inside, after = (sweeps.run_cell(dict(SOD, n=90, until=t)) for t in (0.2, 0.4))
+    assert 0 < inside["l1_rho"] < 0.05
+    assert all(math.isnan(after[k]) for k in ("l1_rho", "l2_rho", "linf_rho", "l1_v", "l1_P", "tv_excess"))
+    assert after["status"] == studies.STABLE   # classified by the checks that need no exact solution
+    assert math.isnan(sweeps.run_cell(dict(scene="shock_tube", n=90, until=0.2))["l1_rho"])  # isothermal
