@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import concurrent.futures
 import csv
+import fcntl
 import inspect
 import io
 import itertools
@@ -388,31 +389,36 @@ class _Table:
     def __init__(self, path, names):
         self.path = path
         self.rows = []
-        header = list(names) + list(RESULTS)
-        if os.path.exists(path) and os.path.getsize(path) > 0:
-            self._drop_partial_line()
-            with open(path, newline="") as f:
-                reader = csv.reader(f)
-                existing = next(reader)
-                if set(existing) != set(header):
-                    raise ValueError(f"{path} has the columns {','.join(existing)}; this sweep's are "
-                                     f"{','.join(header)}: give another --out")
-                header = existing
-                for fields in reader:
-                    self.rows.append(dict(zip(header, fields)))
-            self.header = header
-            self.fd = os.open(path, os.O_WRONLY | os.O_APPEND)
-        else:
-            self.header = header
-            self.fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_APPEND, 0o644)
-            self._write(header)
+        self.header = list(names) + list(RESULTS)
+        self.fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_APPEND, 0o644)
+        try:
+            self._open()
+        except BaseException:
+            os.close(self.fd)
+            raise
         self.names = [h for h in self.header if h not in RESULTS]
 
-    def _drop_partial_line(self):
-        with open(self.path, "rb+") as f:
+    def _open(self):
+        try:  # one sweep at a time per table: two would run (and write) the same cells
+            fcntl.flock(self.fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise ValueError(f"{self.path} is being written by another sweep") from None
+        with open(self.path, "rb") as f:
             data = f.read()
-            if not data.endswith(b"\n"):
-                f.truncate(data.rfind(b"\n") + 1)
+        whole = data.rfind(b"\n") + 1  # a partial last line, from a writer killed mid-row, goes
+        if whole < len(data):
+            os.ftruncate(self.fd, whole)
+            data = data[:whole]
+        if not data:
+            self._write(self.header)
+            return
+        reader = csv.reader(io.StringIO(data.decode()))
+        existing = next(reader)
+        if set(existing) != set(self.header):
+            raise ValueError(f"{self.path} has the columns {','.join(existing)}; this sweep's are "
+                             f"{','.join(self.header)}: give another --out")
+        self.header = existing
+        self.rows = [dict(zip(existing, fields)) for fields in reader]
 
     def _write(self, fields):
         buf = io.StringIO()
@@ -435,15 +441,13 @@ class _Table:
 
 def read_table(path):
     """The rows of a sweep table, typed: parameters as their types (absent:
-    not in the row's dict), results as numbers or strings."""
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
-        header = next(reader)
-        lines = list(reader)
-    data = open(path, "rb").read()
-    if not data.endswith(b"\n") and lines:  # a row being written: not yet a row
-        lines.pop()
-    return [_typed_row(dict(zip(header, fields))) for fields in lines]
+    not in the row's dict), results as numbers or strings.  A last line
+    being written (no newline yet) is not a row yet."""
+    with open(path, "rb") as f:
+        data = f.read()
+    reader = csv.reader(io.StringIO(data[:data.rfind(b"\n") + 1].decode()))
+    header = next(reader)
+    return [_typed_row(dict(zip(header, fields))) for fields in reader]
 
 
 def _typed_row(raw):
@@ -504,8 +508,8 @@ def _execute(table, todo, scheduler, workers, timeout, already):
         nonlocal failed
         table.append(cell, row)
         failed += row["status"] in (studies.FAILED, TIMEOUT_STATUS)
+        bar.set_postfix(done=bar.n + 1, failed=failed, left=bar.total - bar.n - 1, refresh=False)
         bar.update(1)
-        bar.set_postfix(done=bar.n, failed=failed, left=bar.total - bar.n, refresh=False)
 
     try:
         if scheduler is None:

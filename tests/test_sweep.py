@@ -169,3 +169,12 @@ def test_errors_only_where_the_exact_solution_holds():
     assert all(math.isnan(after[k]) for k in ("l1_rho", "l2_rho", "linf_rho", "l1_v", "l1_P", "tv_excess"))
     assert after["status"] == studies.STABLE   # classified by the checks that need no exact solution
     assert math.isnan(sweeps.run_cell(dict(scene="shock_tube", n=90, until=0.2))["l1_rho"])  # isothermal
+
+
+def test_one_sweep_at_a_time_per_table(tmp_path):
+    out = tmp_path / "t.csv"
+    table = sweeps._Table(str(out), ["n"])
+    with pytest.raises(ValueError, match="another sweep"):
+        sphpy.sweep(str(out), workers=1, n=45, **SOD)
+    table.close()
+    assert [r["n"] for r in sphpy.sweep(str(out), workers=1, n=45)] == [45]
