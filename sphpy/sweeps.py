@@ -583,7 +583,9 @@ def main(argv=None, prog="sphpy sweep"):
                         help=f"time limit of one cell in seconds ({TIMEOUT:g})")
     parser.add_argument("--cell", action="append", default=[], metavar="NAME=V,NAME=V",
                         help="an explicit cell (repeatable): one value per name")
-    parser.add_argument("grid", nargs="*", metavar="NAME=V1,V2,...")
+    parser.add_argument("grid", nargs="*", metavar="NAME=V1,V2,...",
+                        help="a Simulation parameter, scene, n or until (the end time) and its values: "
+                             "one fixes it, several sweep it")
     args = parser.parse_args(argv)
     try:
         grid = dict(_assignment(a) for a in args.grid)
