@@ -149,14 +149,15 @@ def test_sweep_survives_a_killed_dask_worker(tmp_path, cluster):
             time.sleep(0.05)
         pid = next(iter(cluster.run(os.getpid).values()))
         os.kill(pid, signal.SIGKILL)
-        killed.append(pid)
+        killed.append(len(sweeps.read_table(out)))
 
     killer = threading.Thread(target=kill_one)
     killer.start()
     rows = sphpy.sweep(str(out), scheduler=cluster, **cells)
     killer.join()
-    assert killed
+    assert killed and killed[0] < 12   # mid-sweep
     assert len(rows) == 12
+    print(f"Dask worker killed after {killed[0]} of 12 rows; {len(sweeps.read_table(out))} rows in the end")
     counts = _counts(out, ("scene", "eos", "until", "n", "integrator", "cfl"))
     assert len(counts) == 12 and set(counts.values()) == {1}
     assert all(r["status"] == studies.STABLE for r in rows)
