@@ -358,7 +358,6 @@ def _close_runners():
         for runner in _runners:
             runner.close()
         _runners.clear()
-    _local.__dict__.pop("runner", None)
 
 
 # --------------------------------------------------------------------------- the table

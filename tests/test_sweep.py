@@ -179,3 +179,18 @@ def test_one_sweep_at_a_time_per_table(tmp_path):
         sphpy.sweep(str(out), workers=1, n=45, **SOD)
     table.close()
     assert [r["n"] for r in sphpy.sweep(str(out), workers=1, n=45)] == [45]
+
+
+def test_a_cell_whose_process_dies_is_a_failed_row():
+    runner = sweeps._Runner()
+    assert runner.run(dict(SOD, n=45), 60)["status"] == studies.STABLE   # the child is up
+    answer = []
+    worker = threading.Thread(target=lambda: answer.append(runner.run(dict(SOD, n=1_000_000, until=1.0), 60)))
+    worker.start()
+    time.sleep(0.3)   # the child is running the cell now (minutes of work)
+    os.kill(runner.proc.pid, signal.SIGKILL)   # as a crash in C would end it
+    worker.join(30)
+    row, = answer
+    assert row["status"] == studies.FAILED and row["failure"] == "process"
+    assert "exit status -9" in row["message"]
+    assert runner.proc is None
