@@ -51,6 +51,7 @@ import sys
 import threading
 import time
 import warnings
+import weakref
 from multiprocessing.connection import Connection
 
 import numpy as np
@@ -280,9 +281,10 @@ def _serve(rfd, wfd):
 
 class _Runner:
     """A child process that runs cells one at a time (OMP_NUM_THREADS=1),
-    killed and replaced when a cell exceeds its time limit."""
+    killed and replaced when a cell exceeds its time limit; one of `owner`'s."""
 
-    def __init__(self):
+    def __init__(self, owner):
+        self.owner = owner
         self.proc = None
 
     def _start(self):
@@ -290,8 +292,8 @@ class _Runner:
         to_parent, from_child = os.pipe()
         env = dict(os.environ, OMP_NUM_THREADS="1")
         code = f"from sphpy.sweeps import _serve; _serve({to_child}, {from_child})"
-        with _runners_lock:  # a stopping sweep starts no process (_close_runners)
-            if _stop.is_set():
+        with self.owner.lock:  # a stopped sweep starts no process (_Runners.close)
+            if self.owner.closed:
                 raise _Stopped()
             self.proc = subprocess.Popen([sys.executable, "-c", code], env=env, stdin=subprocess.DEVNULL,
                                          pass_fds=(to_child, from_child))
@@ -319,6 +321,9 @@ class _Runner:
         self.close()
         return _timeout_row(timeout)
 
+    def __del__(self):
+        self.close()
+
     def close(self):
         proc, self.proc = self.proc, None
         if proc is not None:
@@ -328,36 +333,41 @@ class _Runner:
             self.outbox.close()
 
 
-_local = threading.local()
-_runners = []
-_runners_lock = threading.Lock()
-#: Set when a local sweep stops (done or interrupted): its pool threads start no more cells.
-_stop = threading.Event()
-
-
 class _Stopped(Exception):
     pass
 
 
-def _thread_runner():
-    runner = getattr(_local, "runner", None)
-    if runner is None:
-        runner = _local.runner = _Runner()
-        with _runners_lock:
-            _runners.append(runner)
-    return runner
+class _Runners:
+    """The runners of a set of threads: one per thread, started on first use
+    and killed when its thread ends (a Dask worker's threads) or at `close`,
+    after which no more start (a local sweep's end)."""
 
+    def __init__(self):
+        self.local = threading.local()
+        self.all = weakref.WeakSet()  # the thread-local is the owner
+        self.lock = threading.Lock()
+        self.closed = False
 
-def _run_in_runner(cell, timeout):
-    """One cell in this thread's runner (a local pool thread or a Dask task)."""
-    return _thread_runner().run(cell, timeout)
+    def run(self, cell, timeout):
+        """One cell in this thread's runner; returns its row."""
+        runner = getattr(self.local, "runner", None)
+        if runner is None:
+            runner = self.local.runner = _Runner(self)
+            with self.lock:
+                self.all.add(runner)
+        return runner.run(cell, timeout)
 
-
-def _close_runners():
-    with _runners_lock:
-        for runner in _runners:
+    def close(self):
+        with self.lock:
+            self.closed = True
+            runners = list(self.all)
+        for runner in runners:
             runner.close()
-        _runners.clear()
+
+
+#: The runners of this process's Dask worker threads (never closed: their
+#: processes end with the worker, `_serve`).
+_DASK_RUNNERS = _Runners()
 
 
 # --------------------------------------------------------------------------- the table
@@ -523,23 +533,22 @@ def _local_pool(todo, workers, timeout, record):
     workers = (os.cpu_count() or 1) if workers is None else int(workers)
     if workers < 1:
         raise ValueError(f"invalid workers={workers}: must be >= 1")
-    _stop.clear()
+    runners = _Runners()
     pool = concurrent.futures.ThreadPoolExecutor(max_workers=min(workers, len(todo)))
     try:
-        futures = {pool.submit(_run_in_runner, c, timeout): c for c in todo}
+        futures = {pool.submit(runners.run, c, timeout): c for c in todo}
         for f in concurrent.futures.as_completed(futures):
             record(futures[f], f.result())
     finally:
-        _stop.set()
         pool.shutdown(wait=False, cancel_futures=True)
-        _close_runners()  # an interrupted sweep: its cells' processes end with it
+        runners.close()  # an interrupted sweep: its cells' processes end with it
         pool.shutdown(wait=True)
 
 
 def _dask_task(cell, timeout):
     """A Dask task: one cell in this Dask worker's runner (killed at the time
     limit like a local one); the row goes back to the client, which writes it."""
-    return _run_in_runner(cell, timeout)
+    return _DASK_RUNNERS.run(cell, timeout)
 
 
 def _dask(todo, scheduler, timeout, record):

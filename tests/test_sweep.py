@@ -182,7 +182,7 @@ def test_one_sweep_at_a_time_per_table(tmp_path):
 
 
 def test_a_cell_whose_process_dies_is_a_failed_row():
-    runner = sweeps._Runner()
+    runner = sweeps._Runner(sweeps._Runners())
     assert runner.run(dict(SOD, n=45), 60)["status"] == studies.STABLE   # the child is up
     answer = []
     worker = threading.Thread(target=lambda: answer.append(runner.run(dict(SOD, n=1_000_000, until=1.0), 60)))
@@ -194,3 +194,14 @@ def test_a_cell_whose_process_dies_is_a_failed_row():
     assert row["status"] == studies.FAILED and row["failure"] == "process"
     assert "exit status -9" in row["message"]
     assert runner.proc is None
+
+
+def test_dask_in_this_process_after_a_local_sweep(tmp_path):
+    """A local sweep's end stops only its own runners: Dask threads in the
+    same process (processes=False) still run cells."""
+    from dask import distributed
+    sphpy.sweep(str(tmp_path / "local.csv"), workers=1, n=45, **SOD)
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
+                                  dashboard_address=":0") as c, distributed.Client(c) as client:
+        rows = sphpy.sweep(str(tmp_path / "dask.csv"), scheduler=client, n=[45, 90], **SOD)
+    assert [r["status"] for r in rows] == [studies.STABLE, studies.STABLE]
