@@ -1,6 +1,10 @@
 # sphpy: the C engine (build/SPH, build/libsph.so), its C tests and helpers.
 CC ?= cc
-CFLAGS ?= -O2
+# -O3 vectorises the checks' loops; -fno-math-errno lets sqrt be one
+# instruction (no errno to set), which changes no result.  No -ffast-math:
+# it would break the IEEE checks and bit-reproducibility; no -march=native:
+# the build must run on any x86-64 (sphpy/_build.py uses the same flags).
+CFLAGS ?= -O3 -fno-math-errno
 WARN = -std=c99 -Wall -Wextra -Werror -pedantic
 # -fopenmp if $(CC) compiles and links an OpenMP program, else nothing: a
 # single-threaded build (the pragmas vanish without _OPENMP).  `make OPENMP=`
@@ -29,6 +33,10 @@ build/libsph.so: $(LIB_SRC) $(HEADERS) | build
 
 build/test_engine: tests/c/test_engine.c $(LIB_SRC) $(HEADERS) | build
 	$(CC) $(WARN) $(CFLAGS) $(OPENMP) -Icsrc $(GSL_CFLAGS) -o $@ tests/c/test_engine.c $(LIB_SRC) $(GSL_LIBS) -lm
+
+# The step loop alone, for profilers and bench/run.py (bench/steps.c).
+build/bench_steps: bench/steps.c $(LIB_SRC) $(HEADERS) | build
+	$(CC) $(WARN) $(CFLAGS) $(OPENMP) -Icsrc $(GSL_CFLAGS) -o $@ bench/steps.c $(LIB_SRC) $(GSL_LIBS) -lm
 
 check: build/test_engine
 	./build/test_engine

@@ -25,8 +25,20 @@ static inline double predict_h(double h_from, double dt, double dhdt) {
   return h <= 2.0 * h_from ? h : 2.0 * h_from;
 }
 
+/* The state (x, v, u, h) into (x0, v0, u0, h0), for the step's last stage
+ * and the caller's rollback: done by each step's first pass over the
+ * particles as it reads the state (measured: a separate copy was 3-6% of a
+ * step). */
+static inline void save(sph_particles *p, size_t a) {
+  p->x0->data[a] = p->xdata[a];
+  p->v0->data[a] = p->vdata[a];
+  p->u0->data[a] = p->u->data[a];
+  p->h0->data[a] = p->h->data[a];
+}
+
 /* y = y_from + dt f(y), h likewise, f from the derivatives held in p; the
- * _from arrays may be y itself (euler, rk2's half step). */
+ * _from arrays may be y itself (euler, rk2's half step), which is then
+ * saved first. */
 static void advance_range(sph_particles *p, const double *x_from,
                           const double *v_from, const double *u_from,
                           const double *h_from, double dt, int energy,
@@ -34,7 +46,9 @@ static void advance_range(sph_particles *p, const double *x_from,
   double *x = p->xdata, *v = p->vdata, *u = p->u->data, *h = p->h->data;
   const double *dv = p->dvdt->data, *du = p->dudt->data,
                *dh = p->dhdt->data;
+  const int first = x_from == x;
   for (size_t a = begin; a < end; a++) {
+    if (first) save(p, a);
     x[a] = x_from[a] + dt * v[a];
     v[a] = v_from[a] + dt * dv[a];
     if (energy) u[a] = u_from[a] + dt * du[a];
@@ -72,8 +86,8 @@ static int rk2_step(sph_particles *p, double dt, int energy,
   advance_in_place(p, 0.5 * dt, energy);
   int status = eval(context);
   if (status) return status;
-  /* y_{n+1} = y_n + dt f(y_mid); the sort inside eval moved (x0, v0, u0,
-   * h0) with their particles. */
+  /* y_{n+1} = y_n + dt f(y_mid) from the state the half step saved; the
+   * sort inside eval moved (x0, v0, u0, h0) with their particles. */
   advance(p, p->x0->data, p->v0->data, p->u0->data, p->h0->data, dt, energy);
   return eval(context);
 }
@@ -86,6 +100,7 @@ static void drift_range(sph_particles *p, double dt, int energy, size_t begin,
   const double *dv = p->dvdt->data, *du = p->dudt->data, *dh = p->dhdt->data;
   const double half = 0.5 * dt;
   for (size_t a = begin; a < end; a++) {
+    save(p, a);
     const double vstar = v[a] + half * dv[a];
     x[a] += dt * vstar;
     v[a] = vstar + half * dv[a];

@@ -18,7 +18,9 @@ typedef struct {
    * engine warns. */
   double cfl_stable;
   /* Advance (x, v, u) by dt from the derivatives held in p, which must be
-   * those of the state saved in (x0, v0, u0); `energy`: u evolves. */
+   * those of the current state; the first pass over the particles saves
+   * that state into (x0, v0, u0, h0) (sph_particles_restore undoes the
+   * step); `energy`: u evolves. */
   int (*step)(sph_particles *p, double dt, int energy, sph_evaluate_fn eval,
               void *context);
 } sph_integrator_type;

@@ -40,10 +40,6 @@ double sph_particles_bytes(size_t n) {
          (double)N_ARRAYS * (double)stride_of(n) * (double)sizeof(double);
 }
 
-double sph_particles_h_cap(const sph_particles *p, double support) {
-  return p->width * p->max_reach / support;
-}
-
 sph_particles *sph_particles_alloc(size_t n, double width,
                                    const sph_boundary_type *boundary,
                                    sph_error_record *err) {
@@ -167,13 +163,6 @@ void sph_particles_count_ghosts(sph_particles *p, double reach) {
        k < n && sph_boundary_image(p->boundary, x, n, L, 1, k).x - x[n - 1] < reach;)
     k++;
   p->nright = k;
-}
-
-void sph_particles_save(sph_particles *p) {
-  gsl_vector_memcpy(p->x0, &p->x.vector);
-  gsl_vector_memcpy(p->v0, &p->v.vector);
-  gsl_vector_memcpy(p->u0, p->u);
-  gsl_vector_memcpy(p->h0, p->h);
 }
 
 void sph_particles_restore(sph_particles *p) {

@@ -49,7 +49,10 @@ void sph_particles_free(sph_particles *p);
 
 /* The largest h the box admits for a kernel of support R: width times the
  * boundary's max_reach over R (docs/physics.md sections 4.5, 12). */
-double sph_particles_h_cap(const sph_particles *p, double support);
+static inline double sph_particles_h_cap(const sph_particles *p,
+                                         double support) {
+  return p->width * p->max_reach / support;
+}
 
 /* The bytes sph_particles_alloc(n, ...) allocates. */
 double sph_particles_bytes(size_t n);
@@ -68,8 +71,8 @@ int sph_particles_sort(sph_particles *p, size_t max_swaps, size_t *swaps,
  * nright (a diagnostic). */
 void sph_particles_count_ghosts(sph_particles *p, double reach);
 
-/* Copy the state (x, v, u, h) into / back from (x0, v0, u0, h0). */
-void sph_particles_save(sph_particles *p);
+/* Copy the state (x, v, u, h) back from (x0, v0, u0, h0), where each
+ * integrator's step saved it (sph_integrate.h). */
 void sph_particles_restore(sph_particles *p);
 
 /* OpenMP over particles.  Threads: p->threads, chosen when the particles

@@ -18,6 +18,7 @@
 #include "sph_scenes.h"
 #include "sph_tuner.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
@@ -198,12 +199,26 @@ static int scene_params(const sph_params *par, sph_scene_params *s,
 const sph_error_record *sph_sim_error(const sph_sim *sim) { return &sim->err; }
 sph_error_record *sph_sim_error_record(sph_sim *sim) { return &sim->err; }
 
+/* Whether lo <= f[a] <= hi for every a (NaN is not): a loop whose
+ * comparisons the compiler vectorises (a count of the failures in a double,
+ * which -O3 vectorises where an integer flag is not), so that the checks
+ * below cost little per particle and look for the culprit only when one
+ * fails (measured: the branching loops were 10% of a step). */
+static int all_within(const double *f, size_t n, double lo, double hi) {
+  double failed = 0.0;
+  for (size_t a = 0; a < n; a++) failed += f[a] >= lo && f[a] <= hi ? 0.0 : 1.0;
+  return failed == 0.0;
+}
+
 /* Check the state (x, v, u) before it is used. */
 static int check_state(sph_sim *sim) {
   const sph_particles *p = sim->p;
   sph_error_record *err = &sim->err;
   const double half = 0.5 * p->width, *x = p->x.vector.data,
                *v = p->v.vector.data, *u = p->u->data;
+  if (all_within(x, p->n, -half, half) && all_within(v, p->n, -DBL_MAX, DBL_MAX) &&
+      all_within(u, p->n, sim->eos->evolves_energy ? 0.0 : -DBL_MAX, DBL_MAX))
+    return GSL_SUCCESS;
   for (size_t a = 0; a < p->n; a++) {
     if (!isfinite(x[a]))
       return sph_error_failure(err, GSL_ERUNAWAY, "x", (long)a, x[a],
@@ -232,6 +247,9 @@ static int check_state(sph_sim *sim) {
 /* A derived field must be finite (and > 0 if `positive`). */
 static int check_field(sph_error_record *err, const gsl_vector *f,
                        const char *name, const char *what, int positive) {
+  /* > 0 is >= the least positive (subnormal) double, nextafter(0, 1). */
+  if (all_within(f->data, f->size, positive ? nextafter(0.0, 1.0) : -DBL_MAX, DBL_MAX))
+    return GSL_SUCCESS;
   for (size_t a = 0; a < f->size; a++) {
     double value = f->data[a];
     if (!isfinite(value) || (positive && value <= 0.0))
@@ -556,7 +574,6 @@ int sph_sim_step(sph_sim *sim, double dt, double t_stop, double *dt_taken) {
 
   sph_particles *p = sim->p;
   const size_t order_changes = sim->order_changes;
-  sph_particles_save(p);
   p->threads = sph_tuner_threads(&sim->tuner);
   const double started = now();
   int status = sim->integrator->step(p, dt, sim->eos->evolves_energy, evaluate,
