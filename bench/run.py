@@ -1,45 +1,48 @@
-"""Benchmarks of the sphpy engine (issue 5): speed, scaling and memory.
+"""Benchmarks of the sphpy engine (issues 5 and 14): speed, scaling, memory
+and the time to reach an accuracy.
 
     .venv/bin/python bench/run.py            # or: make bench
-    .venv/bin/python bench/run.py --quick    # smaller sizes, fewer repeats
+    .venv/bin/python bench/run.py --quick    # N up to 1e5, 3 repeats, no 1e7
+    .venv/bin/python bench/run.py --tiny     # seconds: the script's own test
 
-Measures, as medians of several repeats, and prints a table of each:
+Prints a table of each measurement and writes them all to
+bench/results/bench-<date>.json and bench/results/latest.json:
 
-1. density estimation (the h solve with rho and Omega) against N = 1e2 ... 1e6,
-   variable h and fixed h = 1.3 L / N, on the t = 0 shock tube;
-2. nanoseconds per particle per step of the shock tube (ideal gas, variable
-   h), rk2 and euler, N = 1e3 ... 1e6, on 1 and 2 threads, with the kernel
-   sums (Newton iterations) per particle per h solve;
-3. whole shock-tube runs to t = 0.2 at N = 450, 900, 1800: wall time, steps
-   and the L1 error of the density against the exact solution in -0.4 < x < 0.4;
-4. the numpy twin (engine="python") on 2. and 3., up to the sizes where a case
-   would take more than a minute, and its slowdown against the C engine;
-5. peak memory per particle (ru_maxrss of a process before and after it
-   makes a large simulation).
+1. density estimation (`Simulation.density()`: the h solve, rho and Omega)
+   against N on the t = 0 shock tube, variable h and fixed h = 1.3 L / N;
+2. nanoseconds per particle per step, CPU and wall, of the Sod shock tube
+   (ideal gas, gamma 1.4, eta 1.2, variable h, one thread) for every
+   integrator and kernel at N = 1e3 ... 1e6 (median of the repeats) and
+   1e7 (once), with the spread over N;
+3. one thread against two at N = 1e5 and 1e6, rk2 and leapfrog, on an idle
+   machine and with the other core busy (a busy loop this script starts);
+4. bytes per particle: the library's allocation (sph_sim_memory) and the
+   peak resident memory of the binary `build/SPH` at N = 1e6;
+5. time to accuracy: for each configuration the smallest N whose whole
+   binary run (`build/SPH ... -t 0.2 -d 0.2`, one dump at the end, Sod with
+   gamma 1.4) reaches L1(rho) <= 4e-3, 2.5e-3 and 1e-3 in |x| < 0.4
+   against sphpy.exact.sod, and the wall and CPU time of that run; plus the
+   binary's start-up (the same run with -t 0).
 
-Every case runs in a subprocess of its own, with OMP_NUM_THREADS set to its
-thread count (the OpenMP runtime reads it once).  Results go to
-bench/results/bench-<date>.json and bench/results/latest.json.
-
-Timing protocol of 2.: each repeat is a fresh simulation, 3 untimed steps,
-then K timed steps with K = 200 for N <= 1e4 and 5e6 / N above (at least 5),
-so that every size is timed over a comparable early stretch of the problem
-and a repeat lasts about a second at most.  The repeats run in rounds, one
-repeat of every case per round, so that the slow minutes of a shared machine
-fall on all cases alike; the JSON keeps every repeat ("all") besides the
-median and the minimum.  The h counters of the engine are read around the
-timed steps.
+Steps (2., 3.) run in build/bench_steps (bench/steps.c): a fresh simulation,
+3 untimed steps, then K timed ones, K = 1e7 / N, at least 3 and at most
+200: an early stretch of the problem at every N (at N = 1e3 200 steps reach
+t = 0.03), and a repeat lasts at most about a second (3 s at N = 1e7).  Every case runs in a
+process of its own, with OMP_NUM_THREADS set to its thread count; the
+repeats run in rounds, one repeat of every case per round, so that the slow
+minutes of a shared machine fall on all cases alike.  The JSON keeps every
+repeat ("all") besides the median and the minimum.
 """
 
 import argparse
 import datetime
 import json
-import math
 import os
 import platform
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 import warnings
 from pathlib import Path
@@ -47,124 +50,270 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 RESULTS = HERE / "results"
-MINUTE = 60.0
-TWIN_REPEATS = 3
+STEPS = ROOT / "build" / "bench_steps"
+SPH = ROOT / "build" / "SPH"
+INTEGRATORS = ("euler", "rk2", "leapfrog")
+KERNELS = ("cubic_spline", "quartic", "quintic", "wendland_c2", "wendland_c4", "wendland_c6")
+SOD = ["-i", "shock_tube", "-e", "ideal", "--gamma", "1.4"]
+THRESHOLDS = (4e-3, 2.5e-3, 1e-3)
+# The configurations of the time-to-accuracy table: binary options.
+CONFIGURATIONS = {
+    "rk2, cubic, eta 1.2": ["-m", "rk2", "--eta", "1.2"],
+    "rk2, cubic, eta 1.0": ["-m", "rk2", "--eta", "1.0"],
+    "leapfrog, cubic, eta 1.2": ["-m", "leapfrog", "--eta", "1.2"],
+    "leapfrog, cubic, eta 1.0, cfl 0.4": ["-m", "leapfrog", "--eta", "1.0", "--cfl", "0.4"],
+    "leapfrog, cubic, eta 1.0, cfl 0.4, masses spacing":
+        ["-m", "leapfrog", "--eta", "1.0", "--cfl", "0.4", "--mass", "spacing"],
+    "leapfrog, quintic, eta 1.0, cfl 0.4": ["-m", "leapfrog", "-k", "quintic", "--eta", "1.0",
+                                           "--cfl", "0.4"],
+}
+
+
+def steps_for(n):
+    return min(200, max(3, int(1e7 / n)))
 
 
 # ----------------------------------------------------------------------------
-# The cases (each runs in a worker process)
+# Processes
 # ----------------------------------------------------------------------------
 
-def _simulation(n, engine="c", **kw):
+def run_steps(n, integrator, kernel, threads=1, steps=None):
+    """One build/bench_steps run: its JSON line."""
+    env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+    done = subprocess.run([str(STEPS), str(n), integrator, kernel, str(steps or steps_for(n))],
+                          env=env, capture_output=True, text=True, check=False)
+    if done.returncode != 0:
+        raise RuntimeError(f"bench_steps {n} {integrator} {kernel} failed:\n{done.stderr}")
+    return json.loads(done.stdout)
+
+
+def run_binary(args):
+    """build/SPH with `args` on one thread: (wall seconds, CPU seconds, peak
+    resident bytes)."""
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    start = time.perf_counter()
+    child = subprocess.Popen([str(SPH), "-q", *args], env=env, stdout=subprocess.DEVNULL,
+                             stderr=subprocess.PIPE)
+    _, status, usage = os.wait4(child.pid, 0)
+    wall = time.perf_counter() - start
+    if os.waitstatus_to_exitcode(status) != 0:
+        raise RuntimeError(f"SPH {' '.join(args)} failed: {child.stderr.read().decode()}")
+    child.stderr.close()
+    return wall, usage.ru_utime + usage.ru_stime, usage.ru_maxrss * 1024
+
+
+class BusyCore:
+    """A busy loop in a process of its own while the block runs."""
+
+    def __enter__(self):
+        self.proc = subprocess.Popen([sys.executable, "-c", "while True: pass"])
+        time.sleep(0.2)
+        return self
+
+    def __exit__(self, *exc):
+        self.proc.kill()
+        self.proc.wait()
+
+
+def machine_load():
+    top = subprocess.run(["top", "-bn1"], capture_output=True, text=True).stdout.splitlines()
+    return {"uptime": subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip(),
+            "top": top[:15]}
+
+
+def summary(values):
+    return {"median": statistics.median(values), "min": min(values), "all": values}
+
+
+# ----------------------------------------------------------------------------
+# The measurements
+# ----------------------------------------------------------------------------
+
+def density_case(n, mode, repeats):
+    """Seconds per density estimation at the t = 0 shock tube (in this
+    process: one thread, OMP_NUM_THREADS unset)."""
     import sphpy
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # "N is not a multiple of 9"
-        return sphpy.Simulation("shock_tube", n=n, eos="ideal", engine=engine, **kw)
-
-
-def _median_time(call, repeats, min_seconds=0.05):
-    """Median over `repeats` of the seconds per call, each timing averaging
-    enough calls to last `min_seconds`."""
-    start = time.perf_counter()
-    call()
-    once = max(time.perf_counter() - start, 1e-9)
-    inner = max(1, int(min_seconds / once))
+        sim = sphpy.Simulation("shock_tube", n=n, eos="ideal",
+                               smoothing_length=1.3 / n if mode == "fixed" else None)
+    sim.density()
+    inner = max(1, int(2e5 / n))
     times = []
     for _ in range(repeats):
         start = time.perf_counter()
         for _ in range(inner):
-            call()
+            sim.density()
         times.append((time.perf_counter() - start) / inner)
-    return statistics.median(times)
+    return statistics.median(times) / n * 1e9
 
 
-def case_density(n, mode, repeats):
-    """Seconds per density estimation at the t = 0 shock tube."""
-    sim = _simulation(n, smoothing_length=1.3 / n if mode == "fixed" else None)
-    seconds = _median_time(sim.density, repeats)
-    return {"seconds": seconds, "ns_per_particle": seconds / n * 1e9}
-
-
-def _steps_for(n):
-    return 200 if n <= 10_000 else max(5, int(5e6 / n))
-
-
-def case_step(n, integrator, engine, repeats):
-    """ns per particle per step (see the protocol at the top)."""
-    steps = _steps_for(n) if engine == "c" else max(2, min(20, int(2e5 / n)))
-    times, sums, solves = [], 0, 0
-    for _ in range(repeats):
-        sim = _simulation(n, engine=engine, integrator=integrator)
-        for _ in range(3):
-            sim.step()
-        if engine == "c":
-            from sphpy._engine import ffi, lib
-            handle, taken = sim._engine._sim, ffi.new("double *")
-            counts = ffi.new("unsigned long[4]")
-            lib.sph_sim_h_counts(handle, counts + 0, counts + 1)
-            start = time.perf_counter()
-            for _ in range(steps):
-                if lib.sph_sim_step(handle, 0.0, math.inf, taken):
-                    raise RuntimeError(ffi.string(lib.sph_sim_error(handle).message).decode())
-            times.append(time.perf_counter() - start)
-            lib.sph_sim_h_counts(handle, counts + 2, counts + 3)
-            sums += counts[2] - counts[0]
-            solves += counts[3] - counts[1]
-        else:
-            start = time.perf_counter()
-            for _ in range(steps):
-                sim.step()
-            times.append(time.perf_counter() - start)
-    seconds = statistics.median(times) / steps
-    out = {"steps_timed": steps, "seconds_per_step": seconds,
-           "ns_per_particle_step": seconds / n * 1e9}
-    if solves:
-        out["h_sums"], out["h_solves"] = sums, solves
+def measure_density(sizes, repeats):
+    rows, out = [], []
+    for n in sizes:
+        r = {"n": n, **{m: density_case(n, m, repeats) for m in ("variable", "fixed")}}
+        out.append(r)
+        rows.append([n, fmt(r["variable"]), fmt(r["fixed"])])
+    table("1. density estimation, t = 0 shock tube, 1 thread: ns per particle (median)",
+          ["N", "variable h", "fixed h"], rows)
     return out
 
 
-def case_sod(n, engine, repeats):
-    """The whole shock tube to t = 0.2: wall time (median), steps, L1 density
-    error."""
-    from sphpy import exact
-    times = []
+def measure_steps(sizes, kernels, repeats, big):
+    samples = {}
     for _ in range(repeats):
-        sim = _simulation(n, engine=engine)
-        start = time.perf_counter()
-        sim.run(0.2)
-        times.append(time.perf_counter() - start)
-    seconds = statistics.median(times)
-    sol = exact.sod(sim.x, sim.t, gamma=5.0 / 3.0)
-    l1 = exact.errors(sim.x, sim.rho, sol.rho, mask=(-0.4, 0.4))["l1"]
-    return {"seconds": seconds, "steps": int(sim.steps), "l1_rho": l1}
+        for n in sizes:
+            for integrator in INTEGRATORS:
+                for kernel in kernels:
+                    samples.setdefault((n, integrator, kernel), []).append(
+                        run_steps(n, integrator, kernel))
+    started = time.perf_counter()
+    if big:
+        for integrator in INTEGRATORS:
+            for kernel in kernels:
+                samples[(big, integrator, kernel)] = [run_steps(big, integrator, kernel)]
+    big_seconds = time.perf_counter() - started
+    out, rows = [], []
+    for integrator in INTEGRATORS:
+        for kernel in kernels:
+            cpu = {}
+            for n in sizes + ([big] if big else []):
+                runs = samples[(n, integrator, kernel)]
+                entry = {"n": n, "integrator": integrator, "kernel": kernel,
+                         "steps_timed": runs[0]["steps"],
+                         "cpu_ns": summary([r["cpu_ns"] for r in runs]),
+                         "wall_ns": summary([r["wall_ns"] for r in runs]),
+                         "h_sums_per_solve": runs[0]["h_sums_per_solve"]}
+                out.append(entry)
+                cpu[n] = entry["cpu_ns"]["median"]
+            spread = max(cpu.values()) / min(cpu.values())
+            rows.append([integrator, kernel, *(fmt(cpu[n], 4) for n in cpu), fmt(spread)])
+    table(f"2. Sod (gamma 1.4, eta 1.2, variable h), 1 thread: CPU ns per particle per step "
+          f"(median of {repeats}; N = {big:.0e} once, {big_seconds:.0f} s)" if big else
+          f"2. Sod, 1 thread: CPU ns per particle per step (median of {repeats})",
+          ["method", "kernel", *(f"{n:.0e}" for n in sizes + ([big] if big else [])),
+           "max/min"], rows)
+    return {"cases": out, "seconds_at_largest_n": big_seconds}
 
 
-def case_memory(n):
-    """Peak resident memory per particle of a simulation of n particles that
-    has taken a step (the first step touches the saved state too)."""
-    import resource
-    _simulation(1000).step()  # load numpy, cffi and the engine first
-    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    sim = _simulation(n)
-    sim.step()
-    after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    return {"bytes_per_particle": (after - before) * 1024 / n}
+def measure_threads(sizes, repeats):
+    samples = {}
+    for _ in range(repeats):
+        for load in ("idle", "busy"):
+            for n in sizes:
+                for integrator in ("rk2", "leapfrog"):
+                    for threads in (1, 2):
+                        key = (load, n, integrator, threads)
+                        if load == "busy":
+                            with BusyCore():
+                                r = run_steps(n, integrator, "cubic_spline", threads)
+                        else:
+                            r = run_steps(n, integrator, "cubic_spline", threads)
+                        samples.setdefault(key, []).append(r["wall_ns"])
+    out, rows = [], []
+    for load in ("idle", "busy"):
+        for n in sizes:
+            for integrator in ("rk2", "leapfrog"):
+                one = summary(samples[(load, n, integrator, 1)])
+                two = summary(samples[(load, n, integrator, 2)])
+                speedup = one["median"] / two["median"]
+                out.append({"load": load, "n": n, "integrator": integrator,
+                            "wall_ns_1_thread": one, "wall_ns_2_threads": two,
+                            "speedup": speedup})
+                rows.append([load, n, integrator, fmt(one["median"], 4), fmt(two["median"], 4),
+                             fmt(speedup)])
+    table(f"3. threads: wall ns per particle per step (median of {repeats}); busy = the other "
+          "core running a busy loop", ["load", "N", "method", "1 thread", "2 threads",
+                                       "speed-up"], rows)
+    return out
 
 
-CASES = {"density": case_density, "step": case_step, "sod": case_sod,
-         "memory": case_memory}
+def measure_memory(n):
+    engine = run_steps(n, "rk2", "cubic_spline", steps=1)
+    with tempfile.TemporaryDirectory() as tmp:
+        _, _, peak = run_binary([*SOD, "-N", str(n), "-t", "1e-6", "-d", "1e-6",
+                                 "-f", os.path.join(tmp, "m.tsv")])
+        _, _, small = run_binary([*SOD, "-N", "1000", "-t", "1e-6", "-d", "1e-6",
+                                  "-f", os.path.join(tmp, "s.tsv")])
+    out = {"n": n, "engine_bytes_per_particle": engine["engine_bytes"],
+           "binary_peak_bytes_per_particle": peak / n,
+           "binary_peak_above_n_1000_per_particle": (peak - small) / (n - 1000),
+           "bench_steps_peak_bytes_per_particle": engine["peak_rss_bytes"]}
+    table("4. memory, bytes per particle", ["N", "engine (allocated)", "binary peak",
+                                           "binary peak - peak at N = 1000"],
+          [[n, fmt(out["engine_bytes_per_particle"], 4),
+            fmt(out["binary_peak_bytes_per_particle"], 4),
+            fmt(out["binary_peak_above_n_1000_per_particle"], 4)]])
+    return out
 
 
-def run_case(kind, threads=1, **kw):
-    """One case in a fresh interpreter with OMP_NUM_THREADS = threads."""
-    env = dict(os.environ, OMP_NUM_THREADS=str(threads),
-               PYTHONPATH=os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])))
-    task = json.dumps({"kind": kind, "kw": kw})
-    done = subprocess.run([sys.executable, __file__, "--worker", task], env=env,
-                          capture_output=True, text=True, check=False)
-    if done.returncode != 0:
-        raise RuntimeError(f"case {kind} {kw} failed:\n{done.stderr}")
-    return json.loads(done.stdout.strip().splitlines()[-1])
+def sod_l1(n, options, tmp):
+    """L1(rho) in |x| < 0.4 of the whole binary run at N = n, and its wall
+    time."""
+    from sphpy import exact, io
+    path = os.path.join(tmp, "sod.tsv")
+    wall, cpu, _ = run_binary([*SOD, *options, "-N", str(n), "-t", "0.2", "-d", "0.2", "-f", path])
+    frame = io.read_tsv(path).frame(-1)
+    sol = exact.sod(frame["x"], 0.2, gamma=1.4)
+    return exact.errors(frame["x"], frame["rho"], sol.rho, mask=(-0.4, 0.4))["l1"], wall, cpu
+
+
+def smallest_n(options, threshold, cache, tmp, n_max):
+    """The smallest N (a multiple of 9, so that the lattice masses fit both
+    states) reaching L1 <= threshold: bisection between an N that fails and
+    one that passes (L1 falls with N; checked on the points it visits)."""
+    def l1(n):
+        if n not in cache:
+            cache[n] = sod_l1(n, options, tmp)[0]
+        return cache[n]
+    lo, hi = 9, 9 * 20
+    while l1(hi) > threshold:
+        lo, hi = hi, 2 * hi
+        if hi > n_max:
+            return None
+    while hi - lo > 9:
+        mid = (lo + hi) // 18 * 9
+        if l1(mid) <= threshold:
+            hi = mid
+        else:
+            lo = mid
+    return hi
+
+
+def measure_accuracy(configurations, thresholds, repeats, n_max):
+    found = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, options in configurations.items():
+            cache = {}
+            for thr in thresholds:
+                found[(name, thr)] = smallest_n(options, thr, cache, tmp, n_max)
+        times = {}
+        for _ in range(repeats):  # interleaved: one run of every case per round
+            for (name, thr), n in found.items():
+                if n is not None:
+                    l1, wall, cpu = sod_l1(n, configurations[name], tmp)
+                    times.setdefault((name, thr), []).append((wall, cpu, l1))
+            for n in sorted({n for n in found.values() if n}):
+                path = os.path.join(tmp, "start.tsv")
+                wall, cpu, _ = run_binary([*SOD, "-N", str(n), "-t", "0", "-f", path])
+                times.setdefault(("start-up", n), []).append((wall, cpu, None))
+    out, rows = [], []
+    for (name, thr), n in found.items():
+        entry = {"configuration": name, "options": configurations[name], "threshold": thr, "n": n}
+        if n is not None:
+            runs = times[(name, thr)]
+            entry.update(l1=runs[0][2], wall_s=summary([r[0] for r in runs]),
+                         cpu_s=summary([r[1] for r in runs]),
+                         start_up_wall_s=summary([r[0] for r in times[("start-up", n)]]))
+        out.append(entry)
+        rows.append([f"{thr:g}", name, n or f"> {n_max}",
+                     fmt(entry.get("l1")), fmt(entry["wall_s"]["median"]) if n else "-",
+                     fmt(entry["cpu_s"]["median"]) if n else "-",
+                     fmt(entry["start_up_wall_s"]["median"]) if n else "-"])
+    table(f"5. time to accuracy: Sod gamma 1.4, t = 0.2, the whole binary run (median of "
+          f"{repeats}, interleaved)", ["L1 <=", "configuration", "N", "L1", "wall [s]",
+                                       "CPU [s]", "start-up (-t 0) [s]"], rows)
+    return out
 
 
 # ----------------------------------------------------------------------------
@@ -177,6 +326,7 @@ def table(title, header, rows):
     print("  " + "  ".join(str(h).rjust(w) for h, w in zip(header, widths)))
     for r in rows:
         print("  " + "  ".join(str(c).rjust(w) for c, w in zip(r, widths)))
+    sys.stdout.flush()
 
 
 def fmt(x, digits=3):
@@ -185,119 +335,39 @@ def fmt(x, digits=3):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="smaller sizes, fewer repeats")
-    parser.add_argument("--worker", help=argparse.SUPPRESS)
+    mode = parser.add_mutually_exclusive_group()
+    mode.add_argument("--quick", action="store_true", help="N up to 1e5, 3 repeats, no 1e7")
+    mode.add_argument("--tiny", action="store_true", help="a few seconds: N = 1e3, 1 repeat")
+    parser.add_argument("--out", type=Path, default=RESULTS, help="directory of the JSON")
     args = parser.parse_args(argv)
-    if args.worker:
-        task = json.loads(args.worker)
-        print(json.dumps(CASES[task["kind"]](**task["kw"])))
-        return 0
-
-    top = 5 if args.quick else 6
-    repeats = 3 if args.quick else 5
-    density_sizes = [10 ** k for k in range(2, top + 1)]
-    step_sizes = [10 ** k for k in range(3, top + 1)]
-    sod_sizes = [450, 900, 1800]
+    subprocess.run(["make", "-s", "-C", str(ROOT), "build/SPH", "build/bench_steps"], check=True)
+    if args.tiny:
+        sizes, kernels, repeats, big, thread_sizes, memory_n = [1000], KERNELS[:1], 1, None, [], 10_000
+        configurations, thresholds, n_max = dict(list(CONFIGURATIONS.items())[:1]), THRESHOLDS[:1], 2000
+    elif args.quick:
+        sizes, kernels, repeats, big, thread_sizes, memory_n = [10**3, 10**4, 10**5], KERNELS, 3, None, [10**5], 10**6
+        configurations, thresholds, n_max = CONFIGURATIONS, THRESHOLDS, 20_000
+    else:
+        sizes, kernels, repeats, big, thread_sizes, memory_n = [10**3, 10**4, 10**5, 10**6], KERNELS, 5, 10**7, [10**5, 10**6], 10**6
+        configurations, thresholds, n_max = CONFIGURATIONS, THRESHOLDS, 20_000
     started = time.time()
     results = {"machine": {"python": sys.version.split()[0], "platform": platform.platform(),
-                           "processor": platform.processor(), "cpus": os.cpu_count()},
+                           "processor": platform.processor(), "cpus": os.cpu_count(),
+                           "load_before": machine_load()},
                "protocol": {"repeats": repeats, "statistic": "median",
-                            "step_counts": {str(n): _steps_for(n) for n in step_sizes}}}
-
-    # 1. density estimation
-    rows, out = [], []
-    for n in density_sizes:
-        r = {"n": n}
-        for mode in ("variable", "fixed"):
-            r[mode] = run_case("density", n=n, mode=mode, repeats=repeats)
-        out.append(r)
-        rows.append([n, fmt(r["variable"]["seconds"]), fmt(r["variable"]["ns_per_particle"]),
-                     fmt(r["fixed"]["seconds"]), fmt(r["fixed"]["ns_per_particle"])])
-    results["density"] = out
-    table("1. density estimation, t = 0 shock tube, 1 thread (median)",
-          ["N", "variable h [s]", "ns/particle", "fixed h [s]", "ns/particle"], rows)
-
-    # 2. ns per particle per step; 4. the twin on the same cases.  In rounds,
-    # one repeat of every case per round, so that the machine's slow minutes
-    # fall on all cases alike.
-    samples, twin_goes_on = {}, {"rk2": [], "euler": []}  # sizes after which it may
-    for rnd in range(repeats):
-        for n in step_sizes:
-            for integrator in ("rk2", "euler"):
-                for threads in (1, 2):
-                    samples.setdefault((n, integrator, "c", threads), []).append(
-                        run_case("step", threads, n=n, integrator=integrator, engine="c",
-                                 repeats=1))
-                if rnd == 0 and (n == step_sizes[0] or n // 10 in twin_goes_on[integrator]):
-                    start = time.perf_counter()
-                    first = run_case("step", 1, n=n, integrator=integrator, engine="python",
-                                     repeats=1)
-                    # The next size costs ~10x more: stop before a case passes a minute.
-                    if 10 * (time.perf_counter() - start) * TWIN_REPEATS < MINUTE:
-                        twin_goes_on[integrator].append(n)
-                    samples[(n, integrator, "python", 1)] = [first]
-                elif 0 < rnd < TWIN_REPEATS and (n, integrator, "python", 1) in samples:
-                    samples[(n, integrator, "python", 1)].append(
-                        run_case("step", 1, n=n, integrator=integrator, engine="python",
-                                 repeats=1))
-
-    def summary(runs):
-        ns = [r["ns_per_particle_step"] for r in runs]
-        out = {"ns_per_particle_step": statistics.median(ns), "min": min(ns), "all": ns,
-               "steps_timed": runs[0]["steps_timed"]}
-        if "h_sums" in runs[0]:
-            out["h_sums_per_solve"] = sum(r["h_sums"] for r in runs) / sum(r["h_solves"] for r in runs)
-        return out
-
-    rows, out = [], []
-    for n in step_sizes:
-        for integrator in ("rk2", "euler"):
-            c1 = summary(samples[(n, integrator, "c", 1)])
-            c2 = summary(samples[(n, integrator, "c", 2)])
-            twin_runs = samples.get((n, integrator, "python", 1))
-            twin = summary(twin_runs) if twin_runs else None
-            ratio = None if twin is None else twin["ns_per_particle_step"] / c1["ns_per_particle_step"]
-            out.append({"n": n, "integrator": integrator, "c_1_thread": c1, "c_2_threads": c2,
-                        "twin": twin, "twin_over_c": ratio})
-            rows.append([n, integrator, fmt(c1["ns_per_particle_step"], 4), fmt(c1["min"], 4),
-                         fmt(c2["ns_per_particle_step"], 4), fmt(c2["min"], 4),
-                         fmt(c1["ns_per_particle_step"] / c2["ns_per_particle_step"]),
-                         fmt(c1["h_sums_per_solve"], 4),
-                         fmt(None if twin is None else twin["ns_per_particle_step"], 4), fmt(ratio)])
-    results["step"] = out
-    table(f"2./4. shock tube, ideal gas, variable h: ns per particle per step "
-          f"(median of {repeats}, min)",
-          ["N", "method", "C 1 thread", "min", "C 2 threads", "min", "speed-up",
-           "h sums/solve", "twin", "twin/C"], rows)
-    for integrator in ("rk2", "euler"):
-        ns = [r["c_1_thread"]["ns_per_particle_step"] for r in out if r["integrator"] == integrator]
-        print(f"  {integrator}, 1 thread: max/min over N = {max(ns) / min(ns):.2f}")
-
-    # 3. whole runs; 4. the twin on them
-    rows, out = [], []
-    for n in sod_sizes:
-        r = {"n": n, "c": run_case("sod", n=n, engine="c", repeats=3)}
-        r["twin"] = run_case("sod", n=n, engine="python", repeats=1)
-        out.append(r)
-        rows.append([n, r["c"]["steps"], fmt(r["c"]["seconds"]), fmt(r["twin"]["seconds"]),
-                     fmt(r["twin"]["seconds"] / r["c"]["seconds"]), fmt(r["c"]["l1_rho"]),
-                     fmt(r["twin"]["l1_rho"])])
-    results["sod"] = out
-    table("3./4. shock tube to t = 0.2, rk2, 1 thread (C: median of 3)",
-          ["N", "steps", "C [s]", "twin [s]", "twin/C", "L1 rho (C)", "L1 rho (twin)"], rows)
-
-    # 5. memory
-    n = 10 ** top
-    mem = run_case("memory", n=n)
-    results["memory"] = {"n": n, **mem}
-    table("5. peak memory", ["N", "bytes/particle"], [[n, fmt(mem["bytes_per_particle"])]])
-
+                            "step_counts": {str(n): steps_for(n) for n in sizes}}}
+    results["density"] = measure_density([n for n in (100, *sizes) if n <= 10**6], repeats)
+    results["steps"] = measure_steps(sizes, list(kernels), repeats, big)
+    results["threads"] = measure_threads(thread_sizes, repeats) if thread_sizes else []
+    results["memory"] = measure_memory(memory_n)
+    results["accuracy"] = measure_accuracy(configurations, thresholds, max(repeats, 5), n_max)
+    results["machine"]["load_after"] = machine_load()
     results["seconds"] = time.time() - started
-    RESULTS.mkdir(exist_ok=True)
+    args.out.mkdir(parents=True, exist_ok=True)
     stamp = datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
-    for path in (RESULTS / f"bench-{stamp}.json", RESULTS / "latest.json"):
+    for path in (args.out / f"bench-{stamp}.json", args.out / "latest.json"):
         path.write_text(json.dumps(results, indent=1) + "\n")
-    print(f"\nwrote {RESULTS / f'bench-{stamp}.json'} ({results['seconds']:.0f} s)")
+    print(f"\nwrote {args.out / f'bench-{stamp}.json'} ({results['seconds']:.0f} s)")
     return 0
 
 

@@ -1,18 +1,20 @@
 /* bench/steps.c: the step loop alone, for profilers (perf, callgrind) and
  * bench/run.py: the Sod shock tube (ideal gas, gamma 1.4, eta 1.2, variable
  * h), 3 untimed steps, then STEPS timed ones; prints one JSON line with the
- * CPU and wall nanoseconds per particle per step and the steps' simulated
- * time.
+ * CPU and wall nanoseconds per particle per step, the steps' simulated
+ * time, the bytes per particle the library allocates (sph_sim_memory) and
+ * the process's peak resident memory per particle.
  *
  *   build/bench_steps N INTEGRATOR KERNEL STEPS
  */
-#define _POSIX_C_SOURCE 199309L
+#define _DEFAULT_SOURCE /* getrusage, clock_gettime */
 #include "sph.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <time.h>
 
 static double seconds(clockid_t clock) {
@@ -53,11 +55,18 @@ int main(int argc, char **argv) {
                per = 1e9 / ((double)steps * (double)par.n);
   unsigned long sums, solves;
   sph_sim_h_counts(sim, &sums, &solves);
+  struct rusage usage;
+  getrusage(RUSAGE_SELF, &usage);
+  const double n = (double)par.n;
   printf("{\"n\": %zu, \"integrator\": \"%s\", \"kernel\": \"%s\", "
-         "\"steps\": %ld, \"cpu_ns\": %.4g, \"wall_ns\": %.4g, "
-         "\"h_sums_per_solve\": %.4g, \"simulated\": %.6g}\n",
-         par.n, par.integrator, par.kernel, steps, cpu * per, wall * per,
-         (double)sums / (double)solves, sph_sim_t(sim) - t0);
+         "\"threads\": %d, \"steps\": %ld, \"cpu_ns\": %.4g, "
+         "\"wall_ns\": %.4g, \"h_sums_per_solve\": %.4g, "
+         "\"simulated\": %.6g, \"engine_bytes\": %.4g, "
+         "\"peak_rss_bytes\": %.4g}\n",
+         par.n, par.integrator, par.kernel, sph_sim_threads(sim), steps,
+         cpu * per, wall * per, (double)sums / (double)solves,
+         sph_sim_t(sim) - t0, sph_sim_memory(&par) / n,
+         (double)usage.ru_maxrss * 1024.0 / n);
   sph_sim_free(sim);
   return 0;
 failed:

@@ -98,15 +98,24 @@ static void fixed_range(sph_particles *p, const sph_kernel_type *K, double h,
 #undef SPH_KERNEL_BODY_
 }
 
-void sph_density_fixed(sph_particles *p, const sph_kernel_type *K, double h) {
+static void fixed_then(sph_particles *p, const sph_kernel_type *K, double h,
+                       size_t begin, size_t end, sph_range_fn then,
+                       void *context) {
+  fixed_range(p, K, h, begin, end);
+  if (then != NULL) then(p, begin, end, context);
+}
+
+void sph_density_fixed(sph_particles *p, const sph_kernel_type *K, double h,
+                       sph_range_fn then, void *context) {
   const size_t n = p->n;
   const int threads = sph_threads(p);
   if (threads == 1) {
-    fixed_range(p, K, h, 0, n);
+    for (size_t k = 0; k < sph_ranges(n); k++)
+      fixed_then(p, K, h, k * SPH_RANGE, sph_range_end(k, n), then, context);
   } else {
     SPH_PRAGMA(omp parallel for schedule(static) num_threads(threads))
     for (size_t k = 0; k < sph_ranges(n); k++)
-      fixed_range(p, K, h, k * SPH_RANGE, sph_range_end(k, n));
+      fixed_then(p, K, h, k * SPH_RANGE, sph_range_end(k, n), then, context);
   }
   p->hmax = h;
   sph_particles_count_ghosts(p, K->support * h);
@@ -263,29 +272,43 @@ static range_result solve_range(sph_particles *p, const sph_kernel_type *K,
   return r;
 }
 
+/* Range k solved, then `then` on it. */
+static range_result solve_then(sph_particles *p, const sph_kernel_type *K,
+                               size_t k, double eta, double tol, int maxiter,
+                               sph_range_fn then, void *context) {
+  const size_t begin = k * SPH_RANGE, end = sph_range_end(k, p->n);
+  const range_result r = solve_range(p, K, begin, end, eta, tol, maxiter);
+  if (then != NULL) then(p, begin, end, context);
+  return r;
+}
+
 int sph_density_variable(sph_particles *p, const sph_kernel_type *K,
                          double eta, double tol, int maxiter,
+                         sph_range_fn then, void *context,
                          sph_error_record *err) {
   const size_t n = p->n;
   const int threads = sph_threads(p);
-  range_result all;
+  size_t failed = n;
+  unsigned long sums = 0;
+  double hmax = 0.0;
   if (threads == 1) {
-    all = solve_range(p, K, 0, n, eta, tol, maxiter);
-  } else {
-    size_t failed = n;
-    unsigned long sums = 0;
-    double hmax = 0.0;
-    SPH_PRAGMA(omp parallel for schedule(static) num_threads(threads) \
-               reduction(min : failed) reduction(+ : sums) reduction(max : hmax))
     for (size_t k = 0; k < sph_ranges(n); k++) {
-      const range_result r = solve_range(p, K, k * SPH_RANGE,
-                                         sph_range_end(k, n), eta, tol, maxiter);
+      const range_result r = solve_then(p, K, k, eta, tol, maxiter, then, context);
       if (r.failed < failed) failed = r.failed;
       sums += r.sums;
       if (r.hmax > hmax) hmax = r.hmax;
     }
-    all = (range_result){failed, sums, hmax};
+  } else {
+    SPH_PRAGMA(omp parallel for schedule(static) num_threads(threads) \
+               reduction(min : failed) reduction(+ : sums) reduction(max : hmax))
+    for (size_t k = 0; k < sph_ranges(n); k++) {
+      const range_result r = solve_then(p, K, k, eta, tol, maxiter, then, context);
+      if (r.failed < failed) failed = r.failed;
+      sums += r.sums;
+      if (r.hmax > hmax) hmax = r.hmax;
+    }
   }
+  const range_result all = {failed, sums, hmax};
   p->h_sums += all.sums;
   p->h_solves += n;
   if (all.failed < n) {

@@ -6,9 +6,15 @@
 #include "sph_kernel.h"
 #include "sph_particles.h"
 
+/* Both solves run over ranges of SPH_RANGE particles (in parallel on more
+ * than one thread) and call `then` (if not NULL) on each range after its
+ * solve, with `context`: per-particle work on the new rho, Omega and h
+ * while they are in cache (the EOS, the forces' preparation). */
+
 /* rho_a = sum_b m_b W(x_ab, h) with one smoothing length h for all
  * particles (Omega = 1), images included.  Sets hmax and the image count. */
-void sph_density_fixed(sph_particles *p, const sph_kernel_type *K, double h);
+void sph_density_fixed(sph_particles *p, const sph_kernel_type *K, double h,
+                       sph_range_fn then, void *context);
 
 /* Per-particle h_a = eta m_a / rho_a(h_a) by safeguarded Newton-Raphson from
  * the current h (the integrators predict it), converged when a step changes
@@ -19,6 +25,7 @@ void sph_density_fixed(sph_particles *p, const sph_kernel_type *K, double h);
  * and the solve counters. */
 int sph_density_variable(sph_particles *p, const sph_kernel_type *K,
                          double eta, double tol, int maxiter,
+                         sph_range_fn then, void *context,
                          sph_error_record *err);
 
 #endif

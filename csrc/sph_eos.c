@@ -5,16 +5,18 @@
 #include <math.h>
 #include <string.h>
 
-static void isothermal_pressure(sph_particles *p, const sph_eos_params *par) {
+static void isothermal_pressure(sph_particles *p, const sph_eos_params *par,
+                                size_t begin, size_t end) {
   const double c2 = par->cs * par->cs;
-  for (size_t a = 0; a < p->n; a++) {
+  for (size_t a = begin; a < end; a++) {
     p->P->data[a] = c2 * p->rho->data[a];
     p->c->data[a] = par->cs;
   }
 }
 
-static void ideal_pressure(sph_particles *p, const sph_eos_params *par) {
-  for (size_t a = 0; a < p->n; a++) {
+static void ideal_pressure(sph_particles *p, const sph_eos_params *par,
+                           size_t begin, size_t end) {
+  for (size_t a = begin; a < end; a++) {
     double P = (par->gamma - 1.0) * p->rho->data[a] * p->u->data[a];
     p->P->data[a] = P;
     p->c->data[a] = sqrt(par->gamma * P / p->rho->data[a]);

@@ -13,8 +13,9 @@ typedef struct {
   const char *name;
   const char *doc;
   int evolves_energy; /* 1: du/dt is integrated; 0: u is held constant */
-  /* P and c of every real particle from rho and u. */
-  void (*pressure)(sph_particles *p, const sph_eos_params *par);
+  /* P and c of particles begin ... end-1 from rho and u. */
+  void (*pressure)(sph_particles *p, const sph_eos_params *par, size_t begin,
+                   size_t end);
 } sph_eos_type;
 
 extern const sph_eos_type sph_eos_isothermal, sph_eos_ideal;

@@ -239,33 +239,16 @@ static void visit_ends(const context *C, double reach) {
   for (size_t b = n; b-- > a && right - x[b] < reach;) visit_images(C, b, reach);
 }
 
-/* Zero the sums; P / (Omega rho^2) and 1/h; returns max h. */
-static double prepare_range(sph_particles *p, size_t begin, size_t end) {
+void sph_forces_prepare(sph_particles *p, size_t begin, size_t end) {
   const double *P = p->P->data, *omega = p->omega->data, *rho = p->rho->data,
                *h = p->h->data;
   double *prho2 = p->prho2->data, *inv_h = p->inv_h->data,
          *acc = p->dvdt->data, *div = p->dhdt->data, *heat = p->dudt->data;
-  double hmax = 0.0;
   for (size_t a = begin; a < end; a++) {
     prho2[a] = P[a] / (omega[a] * rho[a] * rho[a]);
     inv_h[a] = 1.0 / h[a];
     acc[a] = div[a] = heat[a] = 0.0;
-    if (h[a] > hmax) hmax = h[a];
   }
-  return hmax;
-}
-
-static double prepare(sph_particles *p, int threads) {
-  const size_t n = p->n;
-  if (threads == 1) return prepare_range(p, 0, n);
-  double hmax = 0.0;
-  SPH_PRAGMA(omp parallel for schedule(static) num_threads(threads) \
-             reduction(max : hmax))
-  for (size_t k = 0; k < sph_ranges(n); k++) {
-    const double h = prepare_range(p, k * SPH_RANGE, sph_range_end(k, n));
-    if (h > hmax) hmax = h;
-  }
-  return hmax;
 }
 
 /* du/dt and dh/dt from the sums (div is held in dhdt, heat in dudt). */
@@ -294,7 +277,7 @@ static void finish(sph_particles *p, int energy, int threads) {
 void sph_forces(sph_particles *p, const sph_kernel_type *K,
                 const sph_forces_params *par, int energy) {
   const int threads = sph_threads(p);
-  const double hmax = prepare(p, threads);
+  const double hmax = p->hmax;
   const context C = {K,
                      p->boundary,
                      p->n,

@@ -12,8 +12,15 @@ typedef struct {
   double alpha_u; /* conductivity */
 } sph_forces_params;
 
+/* What the pair sums need of particles begin ... end-1, from rho, Omega, P
+ * and h: P / (Omega rho^2), 1/h, and the sums zeroed.  For every particle
+ * before sph_forces (the caller runs it on each range of the density's
+ * solve, sph_density.h, while the range is in cache). */
+void sph_forces_prepare(sph_particles *p, size_t begin, size_t end);
+
 /* dv/dt of every real particle and, if `energy`, du/dt (else du/dt = 0).
- * Needs rho, Omega, P and c; visits the images beyond the ends itself. */
+ * Needs rho, Omega, P, c and hmax, and sph_forces_prepare on every particle;
+ * visits the images beyond the ends itself. */
 void sph_forces(sph_particles *p, const sph_kernel_type *K,
                 const sph_forces_params *par, int energy);
 

@@ -177,6 +177,7 @@ const sph_integrator_type sph_integrator_leapfrog = {
     /* The colliding streams oscillate from 0.5 up, Sod fails from 0.8 up
      * (N = 50 ... 1440, the stability map's rules, studies.classify). */
     .cfl_stable = 0.4,
+    .kicks_after_evaluation = 1,
     .step = leapfrog_step,
 };
 

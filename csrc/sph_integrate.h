@@ -17,6 +17,9 @@ typedef struct {
    * scene of the stability map (figures/stability_cfl.png); above it the
    * engine warns. */
   double cfl_stable;
+  /* 1: the step updates (v, u) after its last evaluation, which checked
+   * the state before (leapfrog's last kick): the caller checks it again. */
+  int kicks_after_evaluation;
   /* Advance (x, v, u) by dt from the derivatives held in p, which must be
    * those of the current state; the first pass over the particles saves
    * that state into (x0, v0, u0, h0) (sph_particles_restore undoes the

@@ -95,6 +95,11 @@ static inline int sph_threads(const sph_particles *p) {
 #define SPH_PRAGMA(x)
 #endif
 
+/* Work on particles begin ... end-1 that a pass over ranges runs on each
+ * range right after its own (while the range is in cache). */
+typedef void (*sph_range_fn)(sph_particles *p, size_t begin, size_t end,
+                             void *context);
+
 /* The number of ranges of n particles, and where range k ends. */
 static inline size_t sph_ranges(size_t n) {
   return (n + SPH_RANGE - 1) / SPH_RANGE;

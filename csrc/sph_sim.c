@@ -44,6 +44,7 @@ struct sph_sim {
   sph_tuner tuner; /* threads per step */
   sph_error_record err;
   char warnings[1024];
+  int suspect; /* a range of this evaluation failed a check (eos_and_prepare) */
 };
 
 void sph_params_init(sph_params *par) {
@@ -199,15 +200,20 @@ static int scene_params(const sph_params *par, sph_scene_params *s,
 const sph_error_record *sph_sim_error(const sph_sim *sim) { return &sim->err; }
 sph_error_record *sph_sim_error_record(sph_sim *sim) { return &sim->err; }
 
-/* Whether lo <= f[a] <= hi for every a (NaN is not): a loop whose
- * comparisons the compiler vectorises (a count of the failures in a double,
- * which -O3 vectorises where an integer flag is not), so that the checks
- * below cost little per particle and look for the culprit only when one
- * fails (measured: the branching loops were 10% of a step). */
+/* Whether lo <= f[a] <= hi for every a (NaN is not): failures counted in
+ * four doubles, a loop whose comparisons the compiler vectorises (an
+ * integer flag it does not) and whose four sums do not wait on each other,
+ * so that the checks below cost about 0.3 ns per particle and look for the
+ * culprit only when one fails (measured: the branching loops were 10% of a
+ * step, one sum 0.8 ns per particle). */
 static int all_within(const double *f, size_t n, double lo, double hi) {
-  double failed = 0.0;
-  for (size_t a = 0; a < n; a++) failed += f[a] >= lo && f[a] <= hi ? 0.0 : 1.0;
-  return failed == 0.0;
+  double failed[4] = {0.0, 0.0, 0.0, 0.0};
+  size_t a = 0;
+  for (; a + 4 <= n; a += 4)
+    for (size_t k = 0; k < 4; k++)
+      failed[k] += f[a + k] >= lo && f[a + k] <= hi ? 0.0 : 1.0;
+  for (; a < n; a++) failed[0] += f[a] >= lo && f[a] <= hi ? 0.0 : 1.0;
+  return failed[0] + failed[1] + failed[2] + failed[3] == 0.0;
 }
 
 /* Check the state (x, v, u) before it is used. */
@@ -261,20 +267,49 @@ static int check_field(sph_error_record *err, const gsl_vector *f,
   return GSL_SUCCESS;
 }
 
-static int solve_density(sph_sim *sim) {
+/* h, rho and Omega, with `then` on each range after its solve
+ * (sph_density.h). */
+static int solve_density(sph_sim *sim, sph_range_fn then) {
   sph_particles *p = sim->p;
   /* The density walks visit the wall images they need themselves. */
   if (sim->par.smoothing_length > 0.0) {
-    sph_density_fixed(p, sim->kernel, sim->par.smoothing_length);
+    sph_density_fixed(p, sim->kernel, sim->par.smoothing_length, then, sim);
     return GSL_SUCCESS;
   }
-  int status = sph_density_variable(p, sim->kernel, sim->par.eta,
-                                    sim->par.h_tol, sim->par.h_maxiter,
-                                    &sim->err);
-  /* A non-positive Omega would reverse the pressure force. */
-  if (!status)
-    status = check_field(&sim->err, p->omega, "omega", "grad-h term Omega", 1);
+  return sph_density_variable(p, sim->kernel, sim->par.eta, sim->par.h_tol,
+                              sim->par.h_maxiter, then, sim, &sim->err);
+}
+
+/* The fields of the density and the EOS, in this order.  A non-positive
+ * Omega would reverse the pressure force. */
+static int check_density_and_pressure(sph_sim *sim) {
+  sph_error_record *err = &sim->err;
+  const sph_particles *p = sim->p;
+  int status = check_field(err, p->omega, "omega", "grad-h term Omega", 1);
+  if (!status) status = check_field(err, p->rho, "rho", "density", 1);
+  if (!status) status = check_field(err, p->P, "P", "pressure", 0);
   return status;
+}
+
+/* The EOS, the checks of Omega, rho and P, and the forces' preparation of
+ * a range just solved for h: one pass over memory instead of six
+ * (measured: 10% of a step at N = 1e5).  A range that fails a check marks
+ * the evaluation suspect, and check_density_and_pressure then finds the
+ * first culprit; what the EOS and the preparation make of it is never
+ * used. */
+static void eos_and_prepare(sph_particles *p, size_t begin, size_t end,
+                            void *context) {
+  sph_sim *sim = context;
+  const size_t n = end - begin;
+  sim->eos->pressure(p, &sim->eos_par, begin, end);
+  const double positive = nextafter(0.0, 1.0);
+  if (!(all_within(p->omega->data + begin, n, positive, DBL_MAX) &&
+        all_within(p->rho->data + begin, n, positive, DBL_MAX) &&
+        all_within(p->P->data + begin, n, -DBL_MAX, DBL_MAX))) {
+    SPH_PRAGMA(omp atomic write)
+    sim->suspect = 1;
+  }
+  sph_forces_prepare(p, begin, end);
 }
 
 static int evaluate(void *context) {
@@ -284,11 +319,9 @@ static int evaluate(void *context) {
   int status =
       sph_particles_sort(p, sim->max_swaps, &sim->order_changes, err);
   if (!status) status = check_state(sim);
-  if (!status) status = solve_density(sim);
-  if (!status) status = check_field(err, p->rho, "rho", "density", 1);
-  if (status) return status;
-  sim->eos->pressure(p, &sim->eos_par);
-  status = check_field(err, p->P, "P", "pressure", 0);
+  sim->suspect = 0;
+  if (!status) status = solve_density(sim, eos_and_prepare);
+  if (!status && sim->suspect) status = check_density_and_pressure(sim);
   if (status) return status;
   sph_forces(p, sim->kernel, &sim->forces_par, sim->eos->evolves_energy);
   status = check_field(err, p->dvdt, "dvdt", "acceleration", 0);
@@ -578,8 +611,10 @@ int sph_sim_step(sph_sim *sim, double dt, double t_stop, double *dt_taken) {
   const double started = now();
   int status = sim->integrator->step(p, dt, sim->eos->evolves_energy, evaluate,
                                      sim);
-  /* A last kick after the evaluation (leapfrog) can spoil the state. */
-  if (!status) status = check_state(sim);
+  /* A last kick after the evaluation (leapfrog) can spoil the state (the
+   * evaluation checked it as it was). */
+  if (!status && sim->integrator->kicks_after_evaluation)
+    status = check_state(sim);
   sph_tuner_record(&sim->tuner, now() - started);
   if (status) {
     /* Roll back; the record is that of the failure, not of the rollback's
@@ -615,8 +650,10 @@ int sph_sim_advance(sph_sim *sim, double t_stop) {
 
 /* h, rho, Omega, then P and c (as the numpy twin's density()). */
 static int density_and_pressure(sph_sim *sim) {
-  const int status = solve_density(sim);
-  if (!status) sim->eos->pressure(sim->p, &sim->eos_par);
+  int status = solve_density(sim, NULL);
+  if (!status)
+    status = check_field(&sim->err, sim->p->omega, "omega", "grad-h term Omega", 1);
+  if (!status) sim->eos->pressure(sim->p, &sim->eos_par, 0, sim->p->n);
   return status;
 }
 
