@@ -29,7 +29,7 @@ STEPS = ROOT / "build" / "bench_steps"
 PASSES = [  # (pass, symbols)
     ("density / h solve", ("solve_range", "fixed_range")),
     ("forces: pairs", ("visit_chunk", "visit_images", "visit_ends")),
-    ("forces: prepare, finish", ("prepare_range", "finish_range")),
+    ("forces: prepare, finish", ("prepare_range", "sph_forces_prepare", "finish_range")),
     ("EOS", ("ideal_pressure", "isothermal_pressure")),
     ("checks", ("check_field", "check_state", "all_within")),
     ("timestep", ("sph_timestep",)),

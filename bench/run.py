@@ -88,8 +88,7 @@ def run_steps(n, integrator, kernel, threads=1, steps=None):
 
 
 def run_binary(args):
-    """build/SPH with `args` on one thread: (wall seconds, CPU seconds, peak
-    resident bytes)."""
+    """build/SPH with `args` on one thread: (wall seconds, CPU seconds)."""
     env = dict(os.environ, OMP_NUM_THREADS="1")
     start = time.perf_counter()
     child = subprocess.Popen([str(SPH), "-q", *args], env=env, stdout=subprocess.DEVNULL,
@@ -99,7 +98,7 @@ def run_binary(args):
     if os.waitstatus_to_exitcode(status) != 0:
         raise RuntimeError(f"SPH {' '.join(args)} failed: {child.stderr.read().decode()}")
     child.stderr.close()
-    return wall, usage.ru_utime + usage.ru_stime, usage.ru_maxrss * 1024
+    return wall, usage.ru_utime + usage.ru_stime
 
 
 class BusyCore:
@@ -130,8 +129,8 @@ def summary(values):
 # ----------------------------------------------------------------------------
 
 def density_case(n, mode, repeats):
-    """Seconds per density estimation at the t = 0 shock tube (in this
-    process: one thread, OMP_NUM_THREADS unset)."""
+    """CPU ns per particle of a density estimation at the t = 0 shock tube
+    (in this process: one thread, OMP_NUM_THREADS unset)."""
     import sphpy
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # "N is not a multiple of 9"
@@ -141,10 +140,10 @@ def density_case(n, mode, repeats):
     inner = max(1, int(2e5 / n))
     times = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = time.process_time()
         for _ in range(inner):
             sim.density()
-        times.append((time.perf_counter() - start) / inner)
+        times.append((time.process_time() - start) / inner)
     return statistics.median(times) / n * 1e9
 
 
@@ -154,7 +153,7 @@ def measure_density(sizes, repeats):
         r = {"n": n, **{m: density_case(n, m, repeats) for m in ("variable", "fixed")}}
         out.append(r)
         rows.append([n, fmt(r["variable"]), fmt(r["fixed"])])
-    table("1. density estimation, t = 0 shock tube, 1 thread: ns per particle (median)",
+    table("1. density estimation, t = 0 shock tube, 1 thread: CPU ns per particle (median)",
           ["N", "variable h", "fixed h"], rows)
     return out
 
@@ -228,17 +227,26 @@ def measure_threads(sizes, repeats):
     return out
 
 
+def peak_memory(args):
+    """Peak resident bytes of build/SPH with `args`, from /usr/bin/time: a
+    child of this script would inherit its high-water mark across exec
+    (Linux keeps ru_maxrss through execve), so the count must come from a
+    small parent."""
+    with tempfile.NamedTemporaryFile("r") as out:
+        subprocess.run(["/usr/bin/time", "-f", "%M", "-o", out.name, str(SPH), "-q", *args],
+                       env=dict(os.environ, OMP_NUM_THREADS="1"), check=True,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        return int(out.read().split()[-1]) * 1024
+
+
 def measure_memory(n):
     engine = run_steps(n, "rk2", "cubic_spline", steps=1)
     with tempfile.TemporaryDirectory() as tmp:
-        _, _, peak = run_binary([*SOD, "-N", str(n), "-t", "1e-6", "-d", "1e-6",
-                                 "-f", os.path.join(tmp, "m.tsv")])
-        _, _, small = run_binary([*SOD, "-N", "1000", "-t", "1e-6", "-d", "1e-6",
-                                  "-f", os.path.join(tmp, "s.tsv")])
+        run = [*SOD, "-t", "1e-6", "-d", "1e-6", "-f", os.path.join(tmp, "m.tsv")]
+        peak, small = peak_memory([*run, "-N", str(n)]), peak_memory([*run, "-N", "1000"])
     out = {"n": n, "engine_bytes_per_particle": engine["engine_bytes"],
            "binary_peak_bytes_per_particle": peak / n,
-           "binary_peak_above_n_1000_per_particle": (peak - small) / (n - 1000),
-           "bench_steps_peak_bytes_per_particle": engine["peak_rss_bytes"]}
+           "binary_peak_above_n_1000_per_particle": (peak - small) / (n - 1000)}
     table("4. memory, bytes per particle", ["N", "engine (allocated)", "binary peak",
                                            "binary peak - peak at N = 1000"],
           [[n, fmt(out["engine_bytes_per_particle"], 4),
@@ -252,7 +260,7 @@ def sod_l1(n, options, tmp):
     time."""
     from sphpy import exact, io
     path = os.path.join(tmp, "sod.tsv")
-    wall, cpu, _ = run_binary([*SOD, *options, "-N", str(n), "-t", "0.2", "-d", "0.2", "-f", path])
+    wall, cpu = run_binary([*SOD, *options, "-N", str(n), "-t", "0.2", "-d", "0.2", "-f", path])
     frame = io.read_tsv(path).frame(-1)
     sol = exact.sod(frame["x"], 0.2, gamma=1.4)
     return exact.errors(frame["x"], frame["rho"], sol.rho, mask=(-0.4, 0.4))["l1"], wall, cpu
@@ -295,7 +303,7 @@ def measure_accuracy(configurations, thresholds, repeats, n_max):
                     times.setdefault((name, thr), []).append((wall, cpu, l1))
             for n in sorted({n for n in found.values() if n}):
                 path = os.path.join(tmp, "start.tsv")
-                wall, cpu, _ = run_binary([*SOD, "-N", str(n), "-t", "0", "-f", path])
+                wall, cpu = run_binary([*SOD, "-N", str(n), "-t", "0", "-f", path])
                 times.setdefault(("start-up", n), []).append((wall, cpu, None))
     out, rows = [], []
     for (name, thr), n in found.items():
