@@ -58,7 +58,10 @@ void sph_particles_free(sph_particles *p);
 
 /* The largest h the box admits for a kernel of support R: width times the
  * boundary's max_reach over R (docs/physics.md sections 4.5, 12). */
-double sph_particles_h_cap(const sph_particles *p, double support);
+static inline double sph_particles_h_cap(const sph_particles *p,
+                                         double support) {
+  return p->width * p->max_reach / support;
+}
 
 /* The bytes sph_particles_alloc(n, ..., switched, ...) allocates. */
 double sph_particles_bytes(size_t n, int switched);
@@ -77,9 +80,9 @@ int sph_particles_sort(sph_particles *p, size_t max_swaps, size_t *swaps,
  * nright (a diagnostic). */
 void sph_particles_count_ghosts(sph_particles *p, double reach);
 
-/* Copy the state (x, v, u, h, and alpha under a switch) into / back from
- * (x0, v0, u0, h0, alpha0). */
-void sph_particles_save(sph_particles *p);
+/* Copy the state (x, v, u, h, and alpha under a switch) back
+ * from (x0, v0, u0, h0, alpha0), where each
+ * integrator's step saved it (sph_integrate.h). */
 void sph_particles_restore(sph_particles *p);
 
 /* OpenMP over particles.  Threads: p->threads, chosen when the particles
@@ -101,6 +104,11 @@ static inline int sph_threads(const sph_particles *p) {
 #else
 #define SPH_PRAGMA(x)
 #endif
+
+/* Work on particles begin ... end-1 that a pass over ranges runs on each
+ * range right after its own (while the range is in cache). */
+typedef void (*sph_range_fn)(sph_particles *p, size_t begin, size_t end,
+                             void *context);
 
 /* The number of ranges of n particles, and where range k ends. */
 static inline size_t sph_ranges(size_t n) {
