@@ -72,6 +72,7 @@ FIGURES = (
     "stability_viscosity.png",
     "kernels.png",
     "pairing.png",
+    "sound_wave_order.png", "scenes.png", "switches.png",  # sphpy.figures_scenes
 )
 SUMMARY = "studies.json"
 
@@ -975,6 +976,8 @@ def make_figures(out_dir, quick=False, jobs=2):
     study = S.kernel_study_summary(_runs(res, "ks"), _runs(res, "ko"), pairing, quick)
     written["kernels.png"] = fig_kernels(p("kernels.png"), study, pairing)
     written["pairing.png"] = fig_pairing(p("pairing.png"), pairing, _runs(res, "pair"))
+    from . import figures_scenes  # it draws with this module's helpers
+    written.update(figures_scenes.make_figures(out_dir, quick=quick))
 
     summary = dict(
         quick=quick, jobs=jobs, compute_seconds=compute_time,

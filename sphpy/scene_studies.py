@@ -80,17 +80,20 @@ def scene_solution(scene, sim, reference_cells=None):
                           amplitude=p.get("amplitude") if scene == "sound_wave" else None)
 
 
-def scene_error(scene, n, reference_cells=None, **params):
-    """Run `scene` to its end time with its defaults (and params); L1 of rho in the
-    window of its solution (`scene_solution`), the wall time and the final state."""
+def scene_error(scene, n, reference_cells=None, until=None, **params):
+    """Run `scene` to `until` (its end time by default) with its defaults (and
+    params); L1 of rho in the
+    window of its solution (`scene_solution`; nan when the window is empty, as
+    colliding streams' once the walls' waves meet), the wall time and the final
+    state."""
     sim = _quiet(scene, n=n, **params)
     start = time.perf_counter()
-    sim.run(progress=False)
+    sim.run(until, progress=False)
     wall = time.perf_counter() - start
     sol = scene_solution(scene, sim, reference_cells)
     inside = sol.mask(sim.x) & np.isfinite(sol.rho)
     return dict(scene=scene, n=n, wall_time=wall, steps=sim.steps,
-                l1=exact.l1(sim.rho, sol.rho, inside), t=sim.t,
+                l1=exact.l1(sim.rho, sol.rho, inside) if inside.any() else math.nan, t=sim.t,
                 state=dict(x=sim.x.copy(), rho=sim.rho.copy(), v=sim.v.copy(), P=sim.P.copy()),
                 solution=sol, params=dict(sim.params))
 
