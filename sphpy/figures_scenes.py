@@ -2,7 +2,8 @@
 built by `sphpy figures` (sphpy.figures registers them):
 
     sound_wave_order.png  the dissipation-free sound wave after one period: L1 of v over
-                          A c against N, rk2 and leapfrog at A = 1e-4 and 1e-6, fitted orders
+                          A c against N, rk2 and leapfrog at A = 1e-4 and 1e-6, rk2 at 3e-5,
+                          fitted orders
                           (sphpy.scene_studies.sound_wave_convergence; the two floors explained
                           in tests/test_scene_studies.py)
     scenes.png            every scene with its defaults at N = 400: rho (v for the sound wave)
@@ -35,6 +36,7 @@ FIGURES = ("sound_wave_order.png", "scenes.png", "switches.png")
 SOUND_WAVE_SERIES = (("rk2", 1e-4, dict(color="C0", marker="o")),
                      ("leapfrog", 1e-4, dict(color="C1", marker="s")),
                      ("rk2", 1e-6, dict(color="C3", marker="v", ls="--")),
+                     ("rk2", 3e-5, dict(color="C4", marker="D", ls=":")),
                      ("leapfrog", 1e-6, dict(color="C2", marker="^", ls="--")))
 #: The report's scenes end at t = 1, after their waves have met the walls: the
 #: gallery shows them at t = 0.2, while the solution holds (17.2).
@@ -61,7 +63,8 @@ def fig_sound_wave_order(path, studies_):
                    "At A = 1e-4 the error floors at N = 512 at the wave's second harmonic "
                    "((gamma + 1) pi A / 2 of A c). At A = 1e-6 leapfrog is clean to N = 512; rk2 "
                    "is not: without dissipation its midpoint rule amplifies a short-wave mode "
-                   "(k dx ~ 1.7) grown from round-off (3e-9 of c at N = 512, 1581 steps).",
+                   "(k dx ~ 1.7) grown from round-off (3e-9 of c at N = 512, 1581 steps); its two floors "
+                   "(4.2 A and 3.3e-9 / A) are least together near A = 3e-5.",
                    bottom=0.2)
 
 
@@ -163,7 +166,8 @@ def fig_switches(path, profiles, waves):
     return _finish(fig, path, "The viscosity switches (docs/physics.md 7.3, 7.4): alpha at a shock and on "
                    "a smooth wave (rk2, beta 2, alpha_u 1, cfl 0.25)",
                    "A switch starts at alpha_max and decays toward alpha_min (0.1) away from compression; "
-                   "the wave under a switch keeps its amplitude 8-10 times longer than under fixed alpha = 1.",
+                   "under a switch the wave loses 8-10 times less amplitude per period than under fixed alpha = 1 "
+                   "(tests/test_switches.py). Ahead of the shock alpha is still decaying from its start.",
                    bottom=0.17)
 
 

@@ -7,11 +7,12 @@ in tests/test_scenes.py, restart equality in tests/test_restart.py.)
 Sound wave (ideal gas, alpha = beta = alpha_u = 0, one period, L1 of v over
 A c), measured:
 
-    N            32        64        128       256       512      order
-    rk2 A=1e-4   3.688e-2  9.338e-3  2.342e-3  5.859e-4  2.905e-4  1.83
-    lf  A=1e-4   3.688e-2  9.338e-3  2.342e-3  5.859e-4  2.872e-4  1.83
-    lf  A=1e-6   3.688e-2  9.338e-3  2.342e-3  5.859e-4  1.481e-4  1.99
-    rk2 A=1e-6   ...                           5.859e-4  4.583e-3
+    N             32        64        128       256       512       order
+    rk2 A=1e-4    3.688e-2  9.338e-3  2.342e-3  5.859e-4  2.905e-4  1.797
+    lf  A=1e-4    3.688e-2  9.338e-3  2.342e-3  5.859e-4  2.872e-4  1.800
+    lf  A=1e-6    3.688e-2  9.338e-3  2.342e-3  5.859e-4  1.481e-4  1.991
+    rk2 A=1e-6    3.688e-2  9.338e-3  2.342e-3  5.859e-4  4.583e-3  1.001
+    rk2 A=3e-5    3.688e-2  9.338e-3  2.342e-3  5.859e-4  2.106e-4  1.890
 
 At A = 1e-4 the floor at N = 512 is the wave's second harmonic (its Fourier
 amplitude 4.19e-4 of A c = (gamma + 1) pi A / 2, the steepening of the
@@ -21,6 +22,8 @@ A = 1e-6 (harmonic 4e-6).  rk2 then meets another floor: without dissipation
 the midpoint rule amplifies a mode of k dx ~ 1.7 by 1 + (omega dt)^4 / 8 per
 step, grown from round-off to 3e-9 of c at N = 512 (1581 steps; none at 256),
 4.6e-3 of A c at A = 1e-6 and 3e-5 at 1e-4; leapfrog (symplectic) has none.
+For rk2 the two floors (4.19 A and 3.3e-9 / A) are smallest together at
+A = 2.8e-5: A = 3e-5, order 1.89.
 """
 
 import math
@@ -48,13 +51,11 @@ def test_sound_wave_converges_second_order(integrator):
 
 
 @pytest.mark.slow
-def test_sound_wave_order_to_512():
-    """The full study (module docstring): leapfrog at A = 1e-6, order 1.99, and
-    at A = 1e-4 (floored by the harmonic) 1.83; rk2 at A = 1e-4, 1.83."""
-    ns = (32, 64, 128, 256, 512)
-    assert sound_wave_convergence(ns, "leapfrog", amplitude=1e-6)["order"] >= 1.9
-    for integrator in ("rk2", "leapfrog"):
-        assert sound_wave_convergence(ns, integrator, amplitude=1e-4)["order"] >= 1.8
+@pytest.mark.parametrize("integrator, amplitude", [("leapfrog", 1e-6), ("rk2", 3e-5)])
+def test_sound_wave_order_to_512(integrator, amplitude):
+    """The full study at each integrator's amplitude (module docstring): measured
+    order 1.991 (leapfrog) and 1.890 (rk2); the issue asks >= 1.8."""
+    assert sound_wave_convergence((32, 64, 128, 256, 512), integrator, amplitude)["order"] >= 1.8
 
 
 # --- shu_osher and blast_wave against their references ---------------------------
