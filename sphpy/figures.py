@@ -2,7 +2,7 @@
 two stability maps and the kernel study (kernels.png, pairing.png), computed
 from scratch and written as PNG files.
 
-    sphpy figures [--quick] [--out DIR] [--jobs J] [--only fig2]
+    sphpy figures [--quick] [--out DIR] [--jobs J] [--only fig2|front|atlas]
     python plotting/figures.py ...   (the same, from a checkout)
 
 or, from Python, `make_figures(out_dir, quick=False, jobs=2)`.  Files
@@ -25,11 +25,15 @@ or, from Python, `make_figures(out_dir, quick=False, jobs=2)`.  Files
     kernels.png                  the kernel study: Sod gamma = 1.4, L1 and the contact blip against eta
                                  for the six kernels, both mass rules; L1 against wall time
     pairing.png                  the smallest neighbour separation of a perturbed lattice against eta
+    front.png, front.csv         Sod gamma 1.4: the work-precision front of every integrator x kernel x
+                                 switch x mass rule, its winners (sphpy.sweep_figures)
+    atlas.png, atlas.csv         the stability atlas: every scene x integrator x switch x kernel x cfl
     studies.json                 the numbers behind the last five (and the run descriptions), the
                                  lattice bias table
     stability_cfl.csv, stability_viscosity.csv, work_precision.csv
                                  the sweep tables (sphpy.sweeps) the maps and the chart are drawn
-                                 from, one row per run
+                                 from, one row per run (run afresh; front.csv and atlas.csv are
+                                 resumed: a committed table is only drawn)
 
 Every run is described in its figure's title or caption (scene, EOS, N, box,
 end time, integrator and parameters).  The runs, their diagnostics and the
@@ -60,7 +64,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from . import studies as S
-from . import sweeps
+from . import sweep_figures, sweeps
 
 __all__ = ["FIGURES", "SUMMARY", "TABLES", "make_figures", "make_density_timing_figure", "fig_front",
            "fig_atlas", "main"]
@@ -80,6 +84,8 @@ FIGURES = (
     "stability_viscosity.png",
     "kernels.png",
     "pairing.png",
+    sweep_figures.FRONT_FIGURE,
+    sweep_figures.ATLAS_FIGURE,
 )
 SUMMARY = "studies.json"
 
@@ -114,13 +120,13 @@ def _wrap(text, fig, fontsize):
     return "\n".join(lines).replace("\0", " ")
 
 
-def _finish(fig, path, title, caption=None, top=0.9, bottom=0.08, left=None):
+def _finish(fig, path, title, caption=None, top=0.9, bottom=0.08, left=None, hspace=0.38):
     fig.suptitle(_wrap(title, fig, 10), fontsize=10)
     if caption:
         fig.text(0.01, 0.008, _wrap(caption, fig, 7), fontsize=7, va="bottom", ha="left")
     if left is None:  # about 0.75 inch for the tick and axis labels
         left = min(0.12, 0.75 / fig.get_figwidth())
-    fig.subplots_adjust(top=top, bottom=bottom, left=left, right=0.98, hspace=0.38, wspace=0.3)
+    fig.subplots_adjust(top=top, bottom=bottom, left=left, right=0.98, hspace=hspace, wspace=0.3)
     _keep_labels_inside(fig, left, 0.98)
     fig.savefig(path, dpi=DPI)
     return path
@@ -269,6 +275,8 @@ def _second_tasks(quick, recommended):
 
 #: The sweep tables of the stability maps and the work-precision chart (in out_dir).
 TABLES = {"cfl": "stability_cfl.csv", "visc": "stability_viscosity.csv", "wp": "work_precision.csv"}
+#: The tables of the front and the atlas: resumed, never removed (`sphpy.sweep_figures`).
+RESUMED_TABLES = (sweep_figures.FRONT_TABLE, sweep_figures.ATLAS_TABLE)
 
 
 def _sweep(path, cases, jobs):
@@ -817,14 +825,14 @@ def _cell_text(r):
     return r["failure"] if r["status"] == S.FAILED else r["flags"]
 
 
-def _rules_caption():
+def _rules_caption(limit="Step limit: 20x the nominal steps."):
     return ("Classified by code (sphpy/studies.py), never by eye: failed (red) = the engine raised a "
             "NumericalError, the cell names the failing quantity (u: negative internal energy, dt: "
             "timestep collapse or step limit, h: h solve, rho, x, ...); oscillating (orange) = completed but "
             "X: particles changed order (order_changes > 0), E: max over steps of |E - E(0)|/E(0) > "
             f"{S.ENERGY_TOL:g}, M: excess total variation of rho over |x| < {S.WINDOW:g} L, "
             f"(TV(rho) - TV(rho_exact))/TV(rho_exact) > {S.TV_TOL:g}; stable (green) otherwise. "
-            "Step limit: 20x the nominal steps.")
+            + limit)
 
 
 def _legend(fig):
@@ -895,82 +903,151 @@ def _jsonable(value):
 FRONT_LEVELS = (4e-3, 2.5e-3, 1e-3)
 
 
-def fig_front(path, rows, title, names=None, levels=FRONT_LEVELS):
+#: The channels `fig_front` can show a parameter by, each with its styles in order.
+FRONT_CHANNELS = {"color": [f"C{i}" for i in range(10)], "marker": list("os^vDP<>*X"),
+                  "linestyle": ["-", "--", ":", "-."], "fill": ["full", "none"]}
+
+
+def _front_styles(rows, encode):
+    """{parameter: {value: style}} for each parameter of `encode` ({name:
+    channel}), the values in sorted order taking the channel's styles in turn."""
+    styles = {}
+    for name, channel in encode.items():
+        values = sorted({r.get(name) for r in rows}, key=repr)
+        options = FRONT_CHANNELS[channel]
+        styles[name] = {v: options[i % len(options)] for i, v in enumerate(values)}
+    return styles
+
+
+def _front_line(r, styles, encode, index):
+    """The line keywords of a configuration (its row `r`): by `encode`, or
+    colour and marker by the curve's index without one."""
+    if not encode:
+        return dict(marker="os^vDP"[index % 6], color=f"C{index % 10}", ms=4, lw=0.8)
+    style = dict(marker="o", color="0.3", ls="-", fillstyle="full", ms=4, lw=0.7, alpha=0.75)
+    keys = {"color": "color", "marker": "marker", "linestyle": "ls", "fill": "fillstyle"}
+    for name, channel in encode.items():
+        style[keys[channel]] = styles[name][r.get(name)]
+    return style
+
+
+def _front_legend(ax, styles, encode):
+    """One legend entry per value of each encoded parameter."""
+    handles = []
+    for name, channel in encode.items():
+        for value, style in styles[name].items():
+            kw = dict(color="0.3", marker="o" if channel in ("fill", "color") else None, ls="-")
+            kw.update({"color": dict(color=style), "marker": dict(marker=style, ls="none"),
+                       "linestyle": dict(ls=style, marker=None), "fill": dict(fillstyle=style, ls="none")}[channel])
+            handles.append(Line2D([], [], label=f"{name}={value}", **kw))
+    handles.append(Line2D([], [], color="k", lw=2.5, alpha=0.4, label="Pareto front"))
+    ax.legend(handles=handles, fontsize=7, loc="upper right", ncol=2)
+
+
+def fig_front(path, rows, title, names=None, levels=FRONT_LEVELS, encode=None):
     """The work-precision front of sweep rows: L1 of rho against wall time,
     one curve per configuration (the parameters `names`, default every
     varying one but n) over N, the Pareto front (`studies.pareto_front`) and
-    the winner at each accuracy of `levels`.  Returns (path, {level: winning
-    row or None})."""
+    the winner at each accuracy of `levels`.  `encode` ({parameter: channel
+    of `FRONT_CHANNELS`}) styles each curve by its parameters (for many
+    configurations: one legend entry per value); without it each curve has
+    its own colour and legend entry.  Returns (path, {level: winning row or None})."""
     names = S.varying_names(rows, exclude=("n",)) if names is None else list(names)
     configs = {}
     for r in rows:
         if r["status"] in S.COMPLETED:
             configs.setdefault(S.configuration(r, names), []).append(r)
-    fig = _figure(11, 7)
+    styles = _front_styles(rows, encode) if encode else {}
+    fig = _figure(13, 8.5)
     ax = fig.add_subplot(1, 1, 1)
     for i, (label, mine) in enumerate(sorted(configs.items())):
         mine.sort(key=lambda r: r["n"])
-        ax.loglog([r["wall_time"] for r in mine], [r["l1_rho"] for r in mine], marker="os^vDP"[i % 6],
-                  ms=4, lw=0.8, color=f"C{i % 10}", label=label)
+        ax.loglog([r["wall_time"] for r in mine], [r["l1_rho"] for r in mine],
+                  label=None if encode else label, **_front_line(mine[0], styles, encode, i))
     front = S.pareto_front(rows)
     ax.step([r["wall_time"] for r in front], [r["l1_rho"] for r in front], where="post", color="k", lw=2.5,
-            alpha=0.4, zorder=1, label="Pareto front")
+            alpha=0.4, zorder=1, label=None if encode else "Pareto front")
     winners = S.front_winners(rows, levels)
     for level, r in winners.items():
         ax.axhline(level, color="0.5", lw=0.6, ls=":")
         text = "none" if r is None else f"{S.configuration(r, names)}, N={r['n']}: {r['wall_time']:.3g} s"
         ax.annotate(f"L1 <= {level:g}: {text}", (0.01, level), xycoords=("axes fraction", "data"),
                     xytext=(0, 2), textcoords="offset points", fontsize=7)
+        if r is not None:
+            ax.plot([r["wall_time"]], [r["l1_rho"]], marker="o", ms=11, mfc="none", mec="k", mew=1.5, zorder=4)
     ax.set_xlabel("wall time of one run [s]")
     ax.set_ylabel("L1 density error")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=6, loc="upper right", ncol=2)
+    if encode:
+        _front_legend(ax, styles, encode)
+    else:
+        ax.legend(fontsize=6, loc="upper right", ncol=2)
     caption = ("Each point one sweep row that ran to its end time (stable or oscillating); the front: the "
                "rows no other row beats on both wall time and L1; at each dotted level the fastest row "
-               "reaching it.")
-    return _finish(fig, path, title, caption, top=0.9, bottom=0.12), winners
+               "reaching it (circled).")
+    return _finish(fig, path, title, caption, top=0.9, bottom=0.1), winners
 
 
 #: How bad each class is, for an atlas cell of several rows (the worst shown).
 _SEVERITY = (S.STABLE, S.OSCILLATING, sweeps.TIMEOUT_STATUS, S.FAILED)
 
 
-def fig_atlas(path, rows, title, row_names=("scene",), column_names=None):
+def fig_atlas(path, rows, title, row_names=("scene",), column_names=None, panel_names=()):
     """A stability atlas of sweep rows: one row of cells per value of
     `row_names` (scenes), one column per method (the values of
-    `column_names`, default every other varying parameter), each cell
-    coloured by its worst class over the rows it holds (several N, say) and
-    saying what failed: the failing quantities, the oscillation checks, t/o.
-    Returns (path, {(row label, column label): text})."""
-    row_names = list(row_names)
-    column_names = (S.varying_names(rows, exclude=row_names + ["n"]) if column_names is None
+    `column_names`, default every other varying parameter but those of
+    `panel_names`), one panel per value of `panel_names` (none: one panel),
+    each cell coloured by its worst class over the rows it holds (several N,
+    say) and saying what failed: the failing quantities, the oscillation
+    checks, t/o.  Rows, columns and panels in the order the rows first give
+    them.  Returns (path, {(row label, method label): text}), the method
+    label naming the panel's and the column's parameters."""
+    row_names, panel_names = list(row_names), list(panel_names)
+    column_names = (S.varying_names(rows, exclude=row_names + panel_names + ["n"]) if column_names is None
                     else list(column_names))
     cells = {}
     for r in rows:
-        key = (S.configuration(r, row_names), S.configuration(r, column_names))
+        key = (S.configuration(r, panel_names), S.configuration(r, row_names), S.configuration(r, column_names))
         cells.setdefault(key, []).append(r)
-    ys = sorted({k[0] for k in cells})
-    xs = sorted({k[1] for k in cells})
-    fig = _figure(max(6.0, 1.1 * len(xs) + 3), max(3.5, 0.5 * len(ys) + 2.5))
-    ax = fig.add_subplot(1, 1, 1)
-    z = np.full((len(ys), len(xs)), np.nan)
+    panels = list(dict.fromkeys(k[0] for k in cells))
+    ys = list(dict.fromkeys(k[1] for k in cells))
+    xs = list(dict.fromkeys(k[2] for k in cells))
+    ticks = [" ".join(str(r.get(k)) for k in column_names)
+             for r in (next(r for r in rows if S.configuration(r, column_names) == x) for x in xs)]
+    # in inches: the title and the legend above, each panel's cells, the gap
+    # under each (its rotated tick labels, axis label and the next title), the caption
+    head, axes_height, gap, foot = 1.5, 0.27 * len(ys) + 0.3, 1.7, 2.1
+    width = max(6.0, 0.32 * len(xs) + 2.5)
+    height = head + len(panels) * axes_height + (len(panels) - 1) * gap + foot
+    fig = _figure(width, height)
     texts = {}
-    for (y, x), mine in cells.items():
-        worst = max(mine, key=lambda r: _SEVERITY.index(r["status"]))
-        z[ys.index(y), xs.index(x)] = sweeps.STATUSES.index(worst["status"])
-        text = " ".join(sorted({_cell_text(r) for r in mine if _cell_text(r)}))
-        texts[(y, x)] = text
-        ax.text(xs.index(x), ys.index(y), text, ha="center", va="center", fontsize=7)
-    ax.pcolormesh(np.arange(len(xs) + 1) - 0.5, np.arange(len(ys) + 1) - 0.5, z,
-                  cmap=ListedColormap(CLASS_COLOURS), vmin=-0.5, vmax=len(CLASS_COLOURS) - 0.5,
-                  edgecolors="w", linewidth=0.5)
-    ax.set_xticks(range(len(xs)))
-    ax.set_xticklabels([x.replace(", ", "\n") for x in xs], fontsize=6)
-    ax.set_yticks(range(len(ys)))
-    ax.set_yticklabels(ys, fontsize=7)
-    ax.invert_yaxis()
-    _legend(fig)
-    return _finish(fig, path, title, _rules_caption(), top=0.85, bottom=0.25), texts
+    for ip, panel in enumerate(panels):
+        ax = fig.add_subplot(len(panels), 1, ip + 1)
+        z = np.full((len(ys), len(xs)), np.nan)
+        for (p, y, x), mine in cells.items():
+            if p != panel:
+                continue
+            worst = max(mine, key=lambda r: _SEVERITY.index(r["status"]))
+            z[ys.index(y), xs.index(x)] = sweeps.STATUSES.index(worst["status"])
+            text = " ".join(sorted({_cell_text(r) for r in mine if _cell_text(r)}))
+            texts[(y, ", ".join(filter(None, (p, x))))] = text
+            ax.text(xs.index(x), ys.index(y), text, ha="center", va="center", fontsize=6)
+        ax.pcolormesh(np.arange(len(xs) + 1) - 0.5, np.arange(len(ys) + 1) - 0.5, z,
+                      cmap=ListedColormap(CLASS_COLOURS), vmin=-0.5, vmax=len(CLASS_COLOURS) - 0.5,
+                      edgecolors="w", linewidth=0.5)
+        ax.set_xticks(range(len(xs)))
+        ax.set_xticklabels(ticks, fontsize=6, rotation=90 if len(xs) > 8 else 0)
+        ax.set_yticks(range(len(ys)))
+        ax.set_yticklabels([y.split("=", 1)[1] if len(row_names) == 1 else y for y in ys], fontsize=7)
+        ax.invert_yaxis()
+        ax.set_title(panel or None, fontsize=9)
+        ax.set_xlabel(" ".join(column_names), fontsize=7)
+    fig.legend(handles=[Patch(color=c, label=l) for c, l in zip(CLASS_COLOURS, sweeps.STATUSES)],
+               loc="upper center", fontsize=8, ncol=len(CLASS_COLOURS), bbox_to_anchor=(0.5, 1 - 1.0 / height))
+    caption = _rules_caption("order: particles changed order more than N times in one update; t/o: stopped "
+                             "at the time limit.")
+    return _finish(fig, path, title, caption, top=1 - head / height, bottom=foot / height,
+                   hspace=gap / axes_height), texts
 
 
 # --------------------------------------------------------------------------- driver
@@ -1065,10 +1142,16 @@ def make_figures(out_dir, quick=False, jobs=2):
     study = S.kernel_study_summary(_runs(res, "ks"), _runs(res, "ko"), pairing, quick)
     written["kernels.png"] = fig_kernels(p("kernels.png"), study, pairing)
     written["pairing.png"] = fig_pairing(p("pairing.png"), pairing, _runs(res, "pair"))
+    front_start = time.perf_counter()
+    front = make_front(out_dir, quick, jobs)
+    atlas = make_atlas(out_dir, quick, jobs)
+    written.update(front.pop("written"))
+    written.update(atlas.pop("written"))
+    front_atlas_time = time.perf_counter() - front_start
 
     summary = dict(
         quick=quick, jobs=jobs, compute_seconds=compute_time, sweep_seconds=sweep_time,
-        total_seconds=time.perf_counter() - start,
+        front_atlas_seconds=front_atlas_time, total_seconds=time.perf_counter() - start,
         rules=dict(energy_tol=S.ENERGY_TOL, tv_tol=S.TV_TOL, window=S.WINDOW),
         density_timing=[t for t in timings if t is not None],
         work_precision={S.series_name(k): v for k, v in series.items()},
@@ -1078,6 +1161,7 @@ def make_figures(out_dir, quick=False, jobs=2):
         stability_cfl=dict(grid=cfl_grid, table=TABLES["cfl"]),
         stability_viscosity=dict(grid=visc_grid, table=TABLES["visc"]),
         work_precision_table=TABLES["wp"],
+        front=front, atlas=atlas,
         figure_runs={k: dict(description=S.description(r["case"]), steps=r.get("steps"),
                              status=r.get("status"), l1=r.get("l1"), energy_error=r.get("energy_error"))
                      for k, r in res.items() if isinstance(k, str) and k.startswith("fig")},
@@ -1089,13 +1173,41 @@ def make_figures(out_dir, quick=False, jobs=2):
     return written
 
 
+def _winner(r):
+    return None if r is None else {k: r.get(k) for k in ("integrator", "kernel", "eta", "viscosity", "mass",
+                                                          "n", "wall_time", "l1_rho")}
+
+
+def make_front(out_dir, quick=False, jobs=2):
+    """The front (resuming front.csv): {"written": {name: path}, "winners":
+    [{level, winning configuration}], "table"}."""
+    path, winners, _ = sweep_figures.make_front(out_dir, quick, workers=jobs)
+    return dict(written={sweep_figures.FRONT_FIGURE: path,
+                         sweep_figures.FRONT_TABLE: os.path.join(out_dir, sweep_figures.FRONT_TABLE)},
+                winners=[dict(level=level, winner=_winner(r)) for level, r in winners.items()],
+                table=sweep_figures.FRONT_TABLE)
+
+
+def make_atlas(out_dir, quick=False, jobs=2):
+    """The atlas (resuming atlas.csv): {"written": {name: path}, "runs",
+    "timeouts", "cell_seconds" (the sum of the runs' wall times),
+    "failures" (`sweep_figures.failure_list`), "table"}."""
+    path, _, rows = sweep_figures.make_atlas(out_dir, quick, workers=jobs)
+    return dict(written={sweep_figures.ATLAS_FIGURE: path,
+                         sweep_figures.ATLAS_TABLE: os.path.join(out_dir, sweep_figures.ATLAS_TABLE)},
+                runs=len(rows), timeouts=sum(r["status"] == sweeps.TIMEOUT_STATUS for r in rows),
+                cell_seconds=sum(r["wall_time"] for r in rows),
+                failures=sweep_figures.failure_list(rows), table=sweep_figures.ATLAS_TABLE)
+
+
 def main(argv=None, prog="sphpy figures"):
     parser = argparse.ArgumentParser(prog=prog, description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true", help="small versions of every figure (for tests)")
     parser.add_argument("--out", default="figures", metavar="DIR", help="output directory (figures/)")
     parser.add_argument("--jobs", type=int, default=2, metavar="J", help="worker processes (2)")
-    parser.add_argument("--only", choices=["fig2"],
-                        help="only Figure 2 (fig2_density_timing.png and the density_timing "
+    parser.add_argument("--only", choices=["fig2", "front", "atlas"],
+                        help="only the front or the atlas (resuming their tables), or only Figure 2 "
+                             "(fig2_density_timing.png and the density_timing "
                              "entry of studies.json), its timings one at a time")
     args = parser.parse_args(argv)
     if args.jobs < 1:
@@ -1103,6 +1215,10 @@ def main(argv=None, prog="sphpy figures"):
     t0 = time.perf_counter()
     if args.only == "fig2":
         written = make_density_timing_figure(args.out, quick=args.quick)
+    elif args.only in ("front", "atlas"):
+        os.makedirs(args.out, exist_ok=True)
+        made = (make_front if args.only == "front" else make_atlas)(args.out, args.quick, args.jobs)
+        written = made["written"]
     else:
         written = make_figures(args.out, quick=args.quick, jobs=args.jobs)
     for path in written.values():

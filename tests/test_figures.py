@@ -19,8 +19,9 @@ import numpy as np
 import pytest
 
 import sphpy
-from sphpy import figures, studies, sweeps
+from sphpy import figures, studies, sweep_figures, sweeps
 from sphpy.io import read_tsv
+from sphpy.simulation import SCENES
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -67,7 +68,8 @@ def quick(tmp_path_factory):
 
 def test_quick_figures_write_every_file(quick):
     out, written, elapsed, _ = quick
-    expected = set(figures.FIGURES) | {figures.SUMMARY} | set(figures.TABLES.values())
+    expected = (set(figures.FIGURES) | {figures.SUMMARY} | set(figures.TABLES.values())
+                | set(figures.RESUMED_TABLES))
     assert set(written) == expected
     for name in expected:
         path = out / name
@@ -270,3 +272,69 @@ def test_atlas_of_a_small_table(tmp_path):
                      ("scene=colliding_streams", "integrator=rk2"): "",
                      ("scene=colliding_streams", "integrator=euler"): "t/o"}
     assert open(path, "rb").read()[:8] == PNG_MAGIC
+
+
+def test_front_styles_each_parameter_by_its_channel(tmp_path):
+    rows = _table(tmp_path, [
+        dict(_point("rk2", 100, 0.010, 5.0e-3), kernel="cubic_spline"),
+        dict(_point("rk2", 200, 0.020, 2.0e-3), kernel="cubic_spline"),
+        dict(_point("leapfrog", 100, 0.006, 5.1e-3), kernel="wendland_c2"),
+        dict(_point("leapfrog", 200, 0.012, 2.4e-3), kernel="wendland_c2"),
+        dict(_point("rk2", 100, 0.008, 4.0e-3), kernel="wendland_c2")])
+    encode = dict(integrator="color", kernel="marker")
+    styles = figures._front_styles(rows, encode)
+    assert styles == {"integrator": {"leapfrog": "C0", "rk2": "C1"},
+                      "kernel": {"cubic_spline": "o", "wendland_c2": "s"}}
+    line = figures._front_line(rows[4], styles, encode, 0)
+    assert (line["color"], line["marker"]) == ("C1", "s")
+    path, winners = figures.fig_front(str(tmp_path / "front.png"), rows, "styled", encode=encode,
+                                      levels=(4e-3, 2.4e-3))
+    assert {level: (r["integrator"], r["kernel"], r["n"]) for level, r in winners.items()} == {
+        4e-3: ("rk2", "wendland_c2", 100), 2.4e-3: ("leapfrog", "wendland_c2", 200)}
+    assert open(path, "rb").read()[:8] == PNG_MAGIC
+
+
+def test_atlas_in_panels_and_its_failure_list(tmp_path):
+    rows = _table(tmp_path, [
+        dict(_point("rk2", 100, 0.01, 1e-2), scene="sound_wave", cfl=0.25),
+        dict(_point("rk2", 100, 0.01, 1e-2, studies.FAILED, failure="dt"), scene="sound_wave", cfl=1.0),
+        dict(_point("euler", 100, 0.01, 1e-2, studies.OSCILLATING, flags="M"), scene="sound_wave", cfl=0.25),
+        dict(_point("euler", 100, 0.01, 1e-2, studies.FAILED, failure="order"), scene="sound_wave", cfl=1.0),
+        dict(_point("rk2", 100, 0.01, 1e-2, studies.FAILED, failure="u"), scene="noh", cfl=1.0),
+        dict(_point("rk2", 200, 0.01, 1e-2, studies.FAILED, failure="x"), scene="noh", cfl=1.0)])
+    path, texts = figures.fig_atlas(str(tmp_path / "atlas.png"), rows, "panels", panel_names=("integrator",))
+    assert texts == {("scene=sound_wave", "integrator=rk2, cfl=0.25"): "",
+                     ("scene=sound_wave", "integrator=rk2, cfl=1.0"): "dt",
+                     ("scene=sound_wave", "integrator=euler, cfl=0.25"): "M",
+                     ("scene=sound_wave", "integrator=euler, cfl=1.0"): "order",
+                     ("scene=noh", "integrator=rk2, cfl=1.0"): "u x"}  # both N's failures
+    assert open(path, "rb").read()[:8] == PNG_MAGIC
+    failures = sweep_figures.failure_list(rows, method=("integrator", "cfl"))
+    assert failures == {"integrator=rk2, cfl=1.0": [("sound_wave", 100, "failed", "dt"), ("noh", 100, "failed", "u"),
+                                                    ("noh", 200, "failed", "x")],
+                        "integrator=euler, cfl=0.25": [("sound_wave", 100, "oscillating", "M")],
+                        "integrator=euler, cfl=1.0": [("sound_wave", 100, "failed", "order")]}
+
+
+def test_front_and_atlas_grids():
+    """The full grids: every integrator x kernel x switch x mass x N for the
+    front (each kernel at its recommended eta), every scene x method x N for
+    the atlas (at least the 1000 runs issue 15 asks for)."""
+    front = sweep_figures.front_cells()
+    assert len(front) == 3 * 6 * 3 * 2 * len(sweep_figures.FRONT_NS)
+    assert {(c["kernel"], c["eta"]) for c in front} == set(sweep_figures.RECOMMENDED_ETA.items())
+    assert {c["cfl"] for c in front if c["integrator"] == "euler"} == {studies.STUDY_CFL["euler"]}
+    atlas = sweep_figures.atlas_cells()
+    assert {c["scene"] for c in atlas} == set(SCENES)
+    assert len(atlas) == len(SCENES) * 3 * 3 * 2 * len(sweep_figures.ATLAS_CFLS) * 2 >= 1000
+    assert len({sweeps.cell_key(c) for c in atlas}) == len(atlas)
+
+
+def test_a_rebuild_of_the_front_and_atlas_runs_nothing(quick):
+    """make_figures resumes the tables: with every cell in them a second
+    build only draws (the tables are byte for byte the same)."""
+    out = quick[0]
+    before = {name: (out / name).read_bytes() for name in figures.RESUMED_TABLES}
+    figures.make_front(str(out), quick=True, jobs=1)
+    figures.make_atlas(str(out), quick=True, jobs=1)
+    assert {name: (out / name).read_bytes() for name in figures.RESUMED_TABLES} == before
