@@ -49,9 +49,11 @@ FRONT_SCENE = dict(scene="shock_tube", eos="ideal", gamma=1.4, until=0.2)
 ATLAS_KERNELS = ("cubic_spline", "wendland_c2")
 ATLAS_CFLS = (0.05, 0.1, 0.25, 0.5, 1.0)
 ATLAS_NS = (200, 400)
-#: Time limit of one atlas cell [s]: the slowest (euler, cfl 0.05, N = 400)
-#: take about 2 s alone on this machine, so 30 s only stops a stuck run.
-ATLAS_TIMEOUT = 30.0
+#: Time limit of one atlas cell [s]: the slowest runs (euler, cfl 0.05, N = 400)
+#: take about 2 s alone on this machine, but a blast_wave or shu_osher cell also
+#: computes its Godunov reference (`sphpy.exact.reference`, cached per worker
+#: process): 13 s (shu_osher) and 68 s (blast_wave) on the loaded machine.
+ATLAS_TIMEOUT = 300.0
 
 
 def front_cells(quick=False):
