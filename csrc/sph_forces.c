@@ -288,35 +288,84 @@ SPH_INLINE void image_pair(const context *C, const particle *A, sums *s,
   s->heat += B.m * (t.cond - t.visc_heat);
 }
 
+/* How far into the box the images beyond one end reach with their own
+ * supports, for the walks of visit_images.  In the coordinate s x (s = 1 at
+ * the left end, -1 at the right) that grows into the box, image k of source
+ * j reaches real particles with s x < e_k = s x_k' + support h_j (x_k' the
+ * image's position).  Images recede, so only the first `count` can reach
+ * into the box at all (s x_k' + support max(h) > -L/2); deepest[b] bounds
+ * e_k over k >= b SPH_IMAGE_BLOCK (k < count), a slack above it for the
+ * rounding of the walks' own test |x_ab| < support h_j. */
+typedef struct {
+  double sign;
+  size_t count;
+  const double *deepest;
+} image_reach;
+
+static image_reach image_depths(const context *C, int right, double reach,
+                                double *deepest) {
+  const size_t n = C->n, B = SPH_IMAGE_BLOCK;
+  const double *x = C->x, *h = C->h, L = C->width, support = C->support;
+  const double sign = right ? -1.0 : 1.0, wall = -0.5 * L, slack = 1e-12 * L;
+  image_reach r = {sign, 0, deepest};
+  while (r.count < n &&
+         sign * sph_boundary_image(C->boundary, x, n, L, right, r.count).x +
+                 reach + slack > wall)
+    r.count++;
+  double deepest_beyond = wall;
+  for (size_t b = (r.count + B - 1) / B; b-- > 0;) {
+    const size_t end = (b + 1) * B < r.count ? (b + 1) * B : r.count;
+    for (size_t k = b * B; k < end; k++) {
+      const sph_image im = sph_boundary_image(C->boundary, x, n, L, right, k);
+      deepest_beyond = larger(deepest_beyond, sign * im.x + support * h[im.j] + slack);
+    }
+    deepest[b] = deepest_beyond;
+  }
+  return r;
+}
+
 /* The pairs of real particle a with the images beyond both ends: they
  * recede from each end in the order k = 0, 1, ..., so each walk stops at the
- * first image beyond support max(h) = `reach`. */
-static void visit_images(const context *C, size_t a, double reach) {
+ * first image beyond support max(h) = `reach`, or sooner, beyond a's own
+ * support and past the images that reach a with theirs (ends[right]), so
+ * that the walks stay local when a few h are large. */
+static void visit_images(const context *C, size_t a, double reach,
+                         const image_reach ends[2]) {
   const size_t n = C->n;
   const double *x = C->x, *h = C->h, L = C->width, support = C->support;
   const particle A = load(C, a, C->pass);
   const double own = support * h[a];
   sums s = {0.0, 0.0, 0.0};
-  for (int right = 0; right < 2; right++)
+  for (int right = 0; right < 2; right++) {
+    const image_reach *e = &ends[right];
+    const double depth = e->sign * A.x;
     for (size_t k = 0; k < n; k++) {
       const sph_image im = sph_boundary_image(C->boundary, x, n, L, right, k);
       const double dx = right ? im.x - A.x : A.x - im.x;
       if (!(dx < reach)) break;
+      if (!(dx < own) &&
+          (k >= e->count || !(depth < e->deepest[k / SPH_IMAGE_BLOCK])))
+        break;
       if (dx < own || dx < support * h[im.j]) image_pair(C, &A, &s, im);
     }
+  }
   add_sums(C, a, &s, C->pass);
 }
 
-/* The particles within `reach` of an end's nearest image (few: this runs on
- * one thread). */
-static void visit_ends(const context *C, double reach) {
+/* The particles within `reach` = support max(h) of an end's nearest image
+ * (few but where some h is large: this runs on one thread). */
+static void visit_ends(const context *C, double reach, double *deepest) {
   const size_t n = C->n;
   const double L = C->width, *x = C->x;
   const double left = sph_boundary_image(C->boundary, x, n, L, 0, 0).x,
                right = sph_boundary_image(C->boundary, x, n, L, 1, 0).x;
+  const image_reach ends[2] = {
+      image_depths(C, 0, reach, deepest),
+      image_depths(C, 1, reach, deepest + n / SPH_IMAGE_BLOCK + 1)};
   size_t a = 0;
-  for (; a < n && x[a] - left < reach; a++) visit_images(C, a, reach);
-  for (size_t b = n; b-- > a && right - x[b] < reach;) visit_images(C, b, reach);
+  for (; a < n && x[a] - left < reach; a++) visit_images(C, a, reach, ends);
+  for (size_t b = n; b-- > a && right - x[b] < reach;)
+    visit_images(C, b, reach, ends);
 }
 
 void sph_forces_prepare(sph_particles *p, size_t begin, size_t end) {
@@ -386,7 +435,7 @@ void sph_forces(sph_particles *p, const sph_kernel_type *K,
                      p->dhdt->data,
                      p->dudt->data};
   visit_pairs(&C, threads);
-  visit_ends(&C, K->support * hmax);
+  visit_ends(&C, K->support * hmax, p->image_depth);
   finish(p, energy, threads);
 }
 
@@ -420,5 +469,5 @@ void sph_forces_cd10(sph_particles *p, const sph_kernel_type *K) {
                      NULL,
                      p->vsig};
   visit_pairs(&C, sph_threads(p));
-  visit_ends(&C, K->support * p->hmax);
+  visit_ends(&C, K->support * p->hmax, p->image_depth);
 }

@@ -41,10 +41,15 @@ static size_t stride_of(size_t n) {
   return (n + page - 1) / page * page + lines;
 }
 
+static size_t image_depths_of(size_t n) {
+  return 2 * (n / SPH_IMAGE_BLOCK + 1);
+}
+
 double sph_particles_bytes(size_t n, int switched) {
   const double arrays = N_ARRAYS + (switched ? N_SWITCH : 0);
   return (double)sizeof(sph_particles) +
-         arrays * (double)stride_of(n) * (double)sizeof(double);
+         (arrays * (double)stride_of(n) + (double)image_depths_of(n)) *
+             (double)sizeof(double);
 }
 
 sph_particles *sph_particles_alloc(size_t n, double width,
@@ -53,9 +58,13 @@ sph_particles *sph_particles_alloc(size_t n, double width,
   sph_particles *p = calloc(1, sizeof *p);
   const size_t stride = stride_of(n);
   if (p == NULL || !(p->store = calloc(N_ARRAYS * stride, sizeof(double))) ||
+      !(p->image_depth = calloc(image_depths_of(n), sizeof(double))) ||
       (switched &&
        !(p->switch_store = calloc(N_SWITCH * stride, sizeof(double))))) {
-    if (p != NULL) free(p->store);
+    if (p != NULL) {
+      free(p->store);
+      free(p->image_depth);
+    }
     free(p);
     sph_error(err, GSL_ENOMEM, "cannot allocate particles (n = %zu)", n);
     return NULL;
@@ -85,6 +94,7 @@ sph_particles *sph_particles_alloc(size_t n, double width,
 void sph_particles_free(sph_particles *p) {
   if (p == NULL) return;
   free(p->switch_store);
+  free(p->image_depth);
   free(p->store);
   free(p);
 }

@@ -17,6 +17,7 @@
 #include "sph_error.h"
 
 #define SPH_PARTICLE_ARRAYS 16 /* besides x and v */
+#define SPH_IMAGE_BLOCK 64
 
 typedef struct {
   size_t n;             /* real particles */
@@ -43,6 +44,10 @@ typedef struct {
   double *alpha, *alpha0, *alpha_half, *dalphadt, *target, *vsig;
   double alpha_min, alpha_max; /* alpha's range */
   double *switch_store;
+  /* The forces' bound on how far into the box the images reach with their
+   * own supports, one per block of SPH_IMAGE_BLOCK images at each end
+   * (sph_forces.c): 2 (n / SPH_IMAGE_BLOCK + 1) doubles. */
+  double *image_depth;
   /* The storage: one block for all arrays (see sph_particles.c). */
   double *store, *xdata, *vdata;
   gsl_vector_view views[SPH_PARTICLE_ARRAYS];

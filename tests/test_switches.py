@@ -106,9 +106,10 @@ def test_switch_memory():
         lib.sph_params_init(par)
         par.n, par.viscosity = 10**6, viscosity.encode()
         per[viscosity] = lib.sph_sim_memory(par) / 10**6
-    # 18 arrays of 8 bytes, each padded by under 4 kB + 3 cache lines: < 0.1 B each at 1e6.
-    assert 144 <= per["fixed"] < 144.1
-    assert 192 <= per["mm97"] == per["cd10"] < 192.1
+    # 18 arrays of 8 bytes, each padded by under 4 kB + 3 cache lines: < 0.1 B each at 1e6;
+    # and the forces' image depths, 2 doubles per SPH_IMAGE_BLOCK = 64 particles: 0.25 B.
+    assert 144.25 <= per["fixed"] < 144.35
+    assert 192.25 <= per["mm97"] == per["cd10"] < 192.35
 
 
 # --- fixed is unchanged --------------------------------------------------------

@@ -260,7 +260,8 @@ static void test_errors(void) {
   par = defaults("uniform", 1000000000);
   EXPECT_ERROR(sph_sim_alloc(&sim, &par, &err), GSL_ENOMEM,
                "N = 1e9: more than the machine's memory");
-  gsl_test(sph_sim_memory(&par) < 144e9, "memory estimate: 144 B/particle");
+  /* At least 18 arrays of 8 bytes and 2 image depths per 64 particles. */
+  gsl_test(sph_sim_memory(&par) < 144.25e9, "memory estimate: 144.25 B/particle");
 
   /* A blow-up: a huge fixed step on the shock tube. */
   par = defaults("shock_tube", 90);
@@ -377,12 +378,13 @@ static void test_switches(void) {
   par.alpha_min = NAN;
   EXPECT_ERROR(sph_sim_alloc(&sim, &par, &err), GSL_EINVAL, "alpha_min = nan");
 
-  /* fixed: 18 arrays of 8 bytes, nothing for alpha; a switch: 6 more. */
+  /* fixed: 18 arrays of 8 bytes and 0.25 B of image depths (2 doubles per
+   * 64 particles), nothing for alpha; a switch: 6 more arrays. */
   par = defaults("uniform", 1000000);
   const double fixed = sph_sim_memory(&par) / 1e6;
   strcpy(par.viscosity, "cd10");
   const double switched = sph_sim_memory(&par) / 1e6;
-  gsl_test(!(fixed >= 144.0 && fixed < 144.1), "fixed: 144 bytes per particle (%g)", fixed);
+  gsl_test(!(fixed >= 144.25 && fixed < 144.35), "fixed: 144.25 bytes per particle (%g)", fixed);
   gsl_test(!(switched - fixed > 47.9 && switched - fixed < 48.1),
            "a switch: 48 more (%g)", switched - fixed);
 
