@@ -66,6 +66,18 @@ CONFIGURATIONS = {
         ["-m", "leapfrog", "--eta", "1.0", "--cfl", "0.4", "--mass", "spacing"],
     "leapfrog, quintic, eta 1.0, cfl 0.4": ["-m", "leapfrog", "-k", "quintic", "--eta", "1.0",
                                            "--cfl", "0.4"],
+    "leapfrog, cubic, eta 1.0, cfl 0.4, cd10":
+        ["-m", "leapfrog", "--eta", "1.0", "--cfl", "0.4", "--viscosity", "cd10"],
+    # Wendland C2's lattice bias is smallest near eta 0.95 (a scan of eta 0.8 ... 1.3 at
+    # N = 351 ... 567): the lowest L1 at a given N of every kernel and eta tried.
+    "leapfrog, wendland_c2, eta 0.95, cfl 0.4":
+        ["-m", "leapfrog", "-k", "wendland_c2", "--eta", "0.95", "--cfl", "0.4"],
+    "leapfrog, wendland_c2, eta 0.95, cfl 0.4, cd10":
+        ["-m", "leapfrog", "-k", "wendland_c2", "--eta", "0.95", "--cfl", "0.4",
+         "--viscosity", "cd10"],
+    "leapfrog, wendland_c2, eta 0.95, cfl 0.4, mm97":
+        ["-m", "leapfrog", "-k", "wendland_c2", "--eta", "0.95", "--cfl", "0.4",
+         "--viscosity", "mm97"],
 }
 
 
@@ -346,6 +358,8 @@ def main(argv=None):
     mode = parser.add_mutually_exclusive_group()
     mode.add_argument("--quick", action="store_true", help="N up to 1e5, 3 repeats, no 1e7")
     mode.add_argument("--tiny", action="store_true", help="a few seconds: N = 1e3, 1 repeat")
+    mode.add_argument("--accuracy", action="store_true",
+                      help="the time-to-accuracy table alone, into accuracy-<date>.json")
     parser.add_argument("--out", type=Path, default=RESULTS, help="directory of the JSON")
     args = parser.parse_args(argv)
     subprocess.run(["make", "-s", "-C", str(ROOT), "build/SPH", "build/bench_steps"], check=True)
@@ -359,6 +373,16 @@ def main(argv=None):
         sizes, kernels, repeats, big, thread_sizes, memory_n = [10**3, 10**4, 10**5, 10**6], KERNELS, 5, 10**7, [10**5, 10**6], 10**6
         configurations, thresholds, n_max = CONFIGURATIONS, THRESHOLDS, 20_000
     started = time.time()
+    stamp = datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
+    if args.accuracy:
+        results = {"load_before": machine_load(),
+                   "accuracy": measure_accuracy(CONFIGURATIONS, THRESHOLDS, 5, 20_000),
+                   "load_after": machine_load(), "seconds": time.time() - started}
+        args.out.mkdir(parents=True, exist_ok=True)
+        path = args.out / f"accuracy-{stamp}.json"
+        path.write_text(json.dumps(results, indent=1) + "\n")
+        print(f"\nwrote {path} ({results['seconds']:.0f} s)")
+        return 0
     results = {"machine": {"python": sys.version.split()[0], "platform": platform.platform(),
                            "processor": platform.processor(), "cpus": os.cpu_count(),
                            "load_before": machine_load()},
@@ -372,7 +396,6 @@ def main(argv=None):
     results["machine"]["load_after"] = machine_load()
     results["seconds"] = time.time() - started
     args.out.mkdir(parents=True, exist_ok=True)
-    stamp = datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
     for path in (args.out / f"bench-{stamp}.json", args.out / "latest.json"):
         path.write_text(json.dumps(results, indent=1) + "\n")
     print(f"\nwrote {args.out / f'bench-{stamp}.json'} ({results['seconds']:.0f} s)")
