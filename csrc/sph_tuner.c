@@ -2,7 +2,11 @@
  * lower one chosen, the other probed now and then (see the header). */
 #include "sph_tuner.h"
 
-enum { PROBE = 2, PERIOD_MIN = 16, PERIOD_MAX = 1024 };
+/* One probe step per period: with the other core busy a step on two threads
+ * took 4 times one on one thread (N = 1e5), so each probe step costs three;
+ * two per period made two threads 18% slower than one there, one makes them
+ * 7.5% slower (leapfrog, N = 1e5, 200 steps, medians of 4 interleaved). */
+enum { PROBE = 1, PERIOD_MIN = 16, PERIOD_MAX = 1024 };
 
 /* The weight of the newest step in an average: about the last 4 steps. */
 #define WEIGHT 0.25
