@@ -2,6 +2,24 @@
 
 import math
 
+import numpy as np
+
+from .errors import InvalidParameterError
+
+
+def sample_points(x, t, x0):
+    """The checked arguments of a Riemann solution's sampling: x as a finite
+    float array, t >= 0 and x0 finite, as floats."""
+    t, x0 = float(t), float(x0)
+    if not (math.isfinite(t) and t >= 0.0):
+        raise InvalidParameterError(f"t must be finite and >= 0, got {t}")
+    if not math.isfinite(x0):
+        raise InvalidParameterError(f"x0 must be finite, got {x0}")
+    xa = np.asarray(x, dtype=float)
+    if not np.all(np.isfinite(xa)):
+        raise InvalidParameterError("x contains non-finite positions")
+    return xa, t, x0
+
 
 class WavePositions:
     """For a solution with left_/right_wave, their head speeds, x0 and t (a mixin of the dataclasses)."""

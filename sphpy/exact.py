@@ -79,7 +79,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._waves import WavePositions
+from ._waves import WavePositions, sample_points
 from .errors import InvalidParameterError, NumericalError
 
 __all__ = [
@@ -433,15 +433,7 @@ def riemann(x, t, left, right, gamma, x0=0.0) -> RiemannSolution:
     g = _check_gamma(gamma)
     L = _check_state("left", left)
     R = _check_state("right", right)
-    t = float(t)
-    x0 = float(x0)
-    if not (math.isfinite(t) and t >= 0.0):
-        raise InvalidParameterError(f"t must be finite and >= 0, got {t}")
-    if not math.isfinite(x0):
-        raise InvalidParameterError(f"x0 must be finite, got {x0}")
-    xa = np.asarray(x, dtype=float)
-    if not np.all(np.isfinite(xa)):
-        raise InvalidParameterError("x contains non-finite positions")
+    xa, t, x0 = sample_points(x, t, x0)
     info = _structure(L, R, g)
 
     rhoL, uL, pL = L

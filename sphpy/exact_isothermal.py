@@ -43,7 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._waves import WavePositions
+from ._waves import WavePositions, sample_points
 from .errors import InvalidParameterError, NumericalError
 
 __all__ = ["IsothermalRiemannSolution", "isothermal_riemann", "isothermal_star_state"]
@@ -172,14 +172,7 @@ def isothermal_riemann(x, t, left, right, cs, x0=0.0) -> IsothermalRiemannSoluti
     shock gets the undisturbed state, on a fan edge the adjacent constant state.
     """
     L, R, c = _check_state("left", left), _check_state("right", right), _check_cs(cs)
-    t, x0 = float(t), float(x0)
-    if not (math.isfinite(t) and t >= 0.0):
-        raise InvalidParameterError(f"t must be finite and >= 0, got {t}")
-    if not math.isfinite(x0):
-        raise InvalidParameterError(f"x0 must be finite, got {x0}")
-    xa = np.asarray(x, dtype=float)
-    if not np.all(np.isfinite(xa)):
-        raise InvalidParameterError("x contains non-finite positions")
+    xa, t, x0 = sample_points(x, t, x0)
     info = _structure(L, R, c)
     (rhoL, vL), (rhoR, vR) = L, R
     if t == 0.0:

@@ -270,19 +270,25 @@ print(max(threads))
 """
 
 
-def test_threads_give_bit_identical_results(tmp_path):
-    """N = 19998 (the parallel loops start at 4096) on 2 threads against 1:
-    the same bits, whichever count the tuner picks for each step."""
+def assert_same_bits_on_1_and_2_threads(tmp_path, script):
+    """Run `script` (it saves its arrays to argv[1] and prints the threads of
+    its last step) with OMP_NUM_THREADS = 1 and 2: the same bits."""
     results = {}
     for threads in (1, 2):
         out = tmp_path / f"t{threads}.npy"
         env = dict(os.environ, OMP_NUM_THREADS=str(threads))
-        result = subprocess.run([sys.executable, "-c", THREADS_SCRIPT, str(out)], env=env,
+        result = subprocess.run([sys.executable, "-c", script, str(out)], env=env,
                                 capture_output=True, text=True, timeout=300)
         assert result.returncode == 0, result.stderr
         assert int(result.stdout) == threads  # the tuner probes both counts at the start
         results[threads] = np.load(out)
     np.testing.assert_array_equal(results[1], results[2])
+
+
+def test_threads_give_bit_identical_results(tmp_path):
+    """N = 19998 (the parallel loops start at 4096) on 2 threads against 1:
+    the same bits, whichever count the tuner picks for each step."""
+    assert_same_bits_on_1_and_2_threads(tmp_path, THREADS_SCRIPT)
 
 
 def test_rollback_after_a_sort_that_gave_up():

@@ -6,9 +6,6 @@ their cross-validation are tested with the twin.)
 """
 
 import math
-import os
-import subprocess
-import sys
 import warnings
 
 import numpy as np
@@ -19,6 +16,7 @@ from sphpy import exact
 from sphpy.errors import InvalidParameterError, NumericalError
 from sphpy.io import TsvWriter
 from sphpy.simulation import VISCOSITIES
+from test_robustness import assert_same_bits_on_1_and_2_threads
 
 SWITCHES = ("mm97", "cd10")
 SOD = dict(eos="ideal", gamma=1.4, eta=1.2)
@@ -400,16 +398,7 @@ print(max(threads))
 def test_threads_give_bit_identical_results_with_cd10(tmp_path):
     """Both pair passes of cd10 on 2 threads against 1 (N = 19998: the parallel
     loops start at 4096): the same bits."""
-    results = {}
-    for threads in (1, 2):
-        out = tmp_path / f"t{threads}.npy"
-        env = dict(os.environ, OMP_NUM_THREADS=str(threads))
-        result = subprocess.run([sys.executable, "-c", THREADS_SCRIPT, str(out)], env=env,
-                                capture_output=True, text=True, timeout=300)
-        assert result.returncode == 0, result.stderr
-        assert int(result.stdout) == threads  # the tuner probes both counts at the start
-        results[threads] = np.load(out)
-    np.testing.assert_array_equal(results[1], results[2])
+    assert_same_bits_on_1_and_2_threads(tmp_path, THREADS_SCRIPT)
 
 
 @pytest.mark.parametrize("integrator", ["rk2", "leapfrog"])
