@@ -28,10 +28,14 @@
 
 #include <float.h>
 #include <math.h>
+#include <stddef.h>
 
 /* The largest accepted Newton step |d| / h finished by Taylor's formula:
  * the neglected terms are about 10 (d/h)^2 <= 1e-17 of Omega and rho. */
 #define TAYLOR_MAX 1e-9
+
+/* Particles whose first kernel sum is computed together (lane_sums). */
+#define LANES 8
 
 typedef struct {
   double s0, s1, s2; /* sum m w, sum m q w', sum m q^2 w'' */
@@ -79,6 +83,76 @@ SPH_INLINE kernel_sums sums(const sph_particles *p, const sph_kernel_type *K,
   return r;
 }
 
+/* The sums of the LANES particles a0 ... a0+LANES-1 at once (reach and
+ * inv_h theirs), for the compiler to vectorise across particles: step j
+ * adds neighbour a+j on the right and a-j on the left of every particle a
+ * whose walk has not stopped, so each particle's sums are added in the
+ * order of sums() above and are bit-identical to its.  A lane past its
+ * walk's end adds m = 0 times a finite kernel value, which leaves a sum
+ * unchanged.  Returns 0 (nothing written) if a walk would leave the arrays
+ * or meet an image: those particles take sums(). */
+SPH_INLINE int lane_sums(const sph_particles *p, const sph_kernel_type *K,
+                         size_t a0, const double reach[LANES],
+                         const double inv_h[LANES], double s0[LANES],
+                         double s1[LANES], double s2[LANES]) {
+  const size_t n = p->n;
+  const double *x = p->xdata + a0, *m = p->m->data + a0, L = p->width;
+  const double first_left = sph_boundary_image(p->boundary, p->xdata, n, L, 0, 0).x,
+               first_right = sph_boundary_image(p->boundary, p->xdata, n, L, 1, 0).x;
+  int images = 0;
+  for (int l = 0; l < LANES; l++)
+    images |= (x[l] - first_left < reach[l]) | (first_right - x[l] < reach[l]);
+  if (images) return 0;
+  double w0, dw0, d2w0;
+  sph_kernel_w(K, 0.0, &w0, &dw0, &d2w0);
+  double r0[LANES], r1[LANES], r2[LANES], l0[LANES], l1[LANES], l2[LANES];
+  for (int l = 0; l < LANES; l++) {
+    r0[l] = m[l] * w0;
+    r1[l] = r2[l] = l0[l] = l1[l] = l2[l] = 0.0;
+  }
+  for (size_t j = 1;; j++) {
+    if (a0 + LANES - 1 + j >= n) return 0;
+    int any = 0;
+    SPH_PRAGMA(omp simd reduction(| : any))
+    for (int l = 0; l < LANES; l++) {
+      const double dx = x[l + j] - x[l], q = dx * inv_h[l];
+      const int in = dx < reach[l];
+      double w, dw, d2w;
+      sph_kernel_w(K, q, &w, &dw, &d2w);
+      const double mb = in ? 1.0 * m[l + j] : 0.0;
+      r0[l] += mb * w;
+      r1[l] += mb * q * dw;
+      r2[l] += mb * q * q * d2w;
+      any |= in;
+    }
+    if (!any) break;
+  }
+  for (size_t j = 1;; j++) {
+    if (j > a0) return 0;
+    int any = 0;
+    SPH_PRAGMA(omp simd reduction(| : any))
+    for (int l = 0; l < LANES; l++) {
+      const double dx = x[l] - x[(ptrdiff_t)l - (ptrdiff_t)j],
+                   q = dx * inv_h[l];
+      const int in = dx < reach[l];
+      double w, dw, d2w;
+      sph_kernel_w(K, q, &w, &dw, &d2w);
+      const double mb = in ? m[(ptrdiff_t)l - (ptrdiff_t)j] : 0.0;
+      l0[l] += mb * w;
+      l1[l] += mb * q * dw;
+      l2[l] += mb * q * q * d2w;
+      any |= in;
+    }
+    if (!any) break;
+  }
+  for (int l = 0; l < LANES; l++) {
+    s0[l] = r0[l] + l0[l];
+    s1[l] = r1[l] + l1[l];
+    s2[l] = r2[l] + l2[l];
+  }
+  return 1;
+}
+
 SPH_INLINE void fixed_range_as(sph_particles *p, const sph_kernel_type *K,
                                double h, size_t begin, size_t end) {
   const double inv_h = 1.0 / h, reach = K->support * h;
@@ -121,14 +195,20 @@ void sph_density_fixed(sph_particles *p, const sph_kernel_type *K, double h,
   sph_particles_count_ghosts(p, K->support * h);
 }
 
+/* rho, drho/dh and d2rho/dh2 at h = 1 / inv_h from the sums s0, s1, s2. */
+SPH_INLINE void derivatives(double sigma, double inv_h, double s0, double s1,
+                            double s2, double *rho, double *drho,
+                            double *d2rho) {
+  *rho = sigma * inv_h * s0;
+  *drho = -sigma * inv_h * inv_h * (s0 + s1);
+  *d2rho = sigma * inv_h * inv_h * inv_h * (2.0 * s0 + 4.0 * s1 + s2);
+}
+
 /* rho, drho/dh and d2rho/dh2 of particle a at h = 1 / inv_h. */
 SPH_INLINE void density_at(const sph_particles *p, const sph_kernel_type *K,
                            size_t a, double h, double inv_h, double d[3]) {
-  const double sigma = K->sigma;
   const kernel_sums s = sums(p, K, a, K->support * h, inv_h);
-  d[0] = sigma * inv_h * s.s0;
-  d[1] = -sigma * inv_h * inv_h * (s.s0 + s.s1);
-  d[2] = sigma * inv_h * inv_h * inv_h * (2.0 * s.s0 + 4.0 * s.s1 + s.s2);
+  derivatives(K->sigma, inv_h, s.s0, s.s1, s.s2, &d[0], &d[1], &d[2]);
 }
 
 /* Whether the Newton step `step` (to h) has left h at the root to
@@ -169,10 +249,12 @@ SPH_INLINE void accept(const sph_particles *p, const sph_kernel_type *K,
   }
 }
 
-/* Solve for h_a from the start h0. */
+/* Solve for h_a from the start h0; `first`, if not NULL, holds the
+ * derivatives at h0 (0 < h0 <= the cap), summed already. */
 SPH_INLINE outcome solve_h(const sph_particles *p, const sph_kernel_type *K,
-                           size_t a, double h0, double eta, double tol,
-                           int maxiter, solution *out) {
+                           size_t a, double h0, const double *first,
+                           double eta, double tol, int maxiter,
+                           solution *out) {
   /* The cap: a support reaches one image per end at most. */
   const double cap = sph_particles_h_cap(p, K->support), target = eta * p->m->data[a];
   double lo = 0.0, hi = cap, d[3];
@@ -182,7 +264,10 @@ SPH_INLINE outcome solve_h(const sph_particles *p, const sph_kernel_type *K,
   out->sums = 0;
   for (int it = 0; it < maxiter; it++) {
     const double inv_x = 1.0 / x;
-    density_at(p, K, a, x, inv_x, d);
+    if (it == 0 && first != NULL)
+      for (int k = 0; k < 3; k++) d[k] = first[k];
+    else
+      density_at(p, K, a, x, inv_x, d);
     out->sums++;
     const double f = d[0] - target * inv_x,
                  fp = d[1] + target * inv_x * inv_x;
@@ -238,26 +323,106 @@ typedef struct {
   double hmax;
 } range_result;
 
+/* Particle a's solve from `first` (or NULL) into the arrays and r. */
+SPH_INLINE void solve_one(sph_particles *p, const sph_kernel_type *K,
+                          size_t a, const double *first, double eta,
+                          double tol, int maxiter, range_result *r) {
+  double *h = p->h->data, *rho = p->rho->data, *omega = p->omega->data;
+  solution s;
+  if (solve_h(p, K, a, h[a], first, eta, tol, maxiter, &s) == SOLVED) {
+    h[a] = s.h;
+    rho[a] = s.rho;
+    omega[a] = 1.0 + s.h / s.rho * s.drho_dh;
+    if (s.h > r->hmax) r->hmax = s.h;
+  } else if (a < r->failed) {
+    r->failed = a;
+  }
+  r->sums += (unsigned long)s.sums;
+}
+
+/* The solves of the LANES particles a0 ... a0+LANES-1 where they take the
+ * common path: their start h in (0, cap], one kernel sum (lane_sums), a
+ * Newton step inside the bracket that ends the solve and is finished by
+ * Taylor's formula.  That is solve_h's first iteration written over lanes,
+ * the same operations in the same order, so the results are bit-identical
+ * to it.  Particles off the common path (or all, if the sums could not be
+ * taken together) go on in solve_h from what was summed. */
+SPH_INLINE void solve_lanes(sph_particles *p, const sph_kernel_type *K,
+                            size_t a0, double eta, double tol, int maxiter,
+                            range_result *r) {
+  double *h = p->h->data + a0, *rho = p->rho->data + a0,
+         *omega = p->omega->data + a0;
+  const double *m = p->m->data + a0, sigma = K->sigma,
+               cap = sph_particles_h_cap(p, K->support);
+  double reach[LANES], inv_h[LANES], s0[LANES], s1[LANES], s2[LANES];
+  int valid = 1;
+  for (int l = 0; l < LANES; l++) {
+    valid &= h[l] > 0.0 && h[l] <= cap;
+    reach[l] = K->support * h[l];
+    inv_h[l] = 1.0 / h[l];
+  }
+  if (!(valid && lane_sums(p, K, a0, reach, inv_h, s0, s1, s2))) {
+    for (int l = 0; l < LANES; l++)
+      solve_one(p, K, a0 + l, NULL, eta, tol, maxiter, r);
+    return;
+  }
+  double d0[LANES], d1[LANES], d2[LANES], hn[LANES], rhon[LANES],
+      omegan[LANES];
+  int done[LANES];
+  SPH_PRAGMA(omp simd)
+  for (int l = 0; l < LANES; l++) {
+    const double x = h[l], inv_x = inv_h[l], target = eta * m[l];
+    const kernel_sums s = {s0[l], s1[l], s2[l]};
+    double d[3];
+    derivatives(sigma, inv_x, s, d);
+    d0[l] = d[0];
+    d1[l] = d[1];
+    d2[l] = d[2];
+    const double f = d[0] - target * inv_x,
+                 fp = d[1] + target * inv_x * inv_x;
+    const double lo = f < 0.0 ? x : 0.0, hi = f < 0.0 ? cap : x;
+    const double next = x - f / fp;
+    const double fpp = d[2] - 2.0 * target * inv_x * inv_x * inv_x;
+    const double step = next - x;
+    /* solve_h's tests, with & and | for && and || (no branches). */
+    const int newton = (next >= lo) & (next <= hi) & (next > 0.0);
+    const int round_off =
+        (fabs(step) <= TAYLOR_MAX * next) &
+        (fabs(0.5 * fpp * step * step) <= DBL_EPSILON * next * fabs(fp));
+    const int ends = (fabs(next - x) <= tol * next) | round_off;
+    done[l] = !((f < 0.0) & (x == cap)) & (f != 0.0) & newton & ends &
+              (fabs(step) <= TAYLOR_MAX * next);
+    const double rho_n = d[0] + step * (d[1] + 0.5 * step * d[2]),
+                 drho_dh = d[1] + step * d[2];
+    hn[l] = next;
+    rhon[l] = rho_n;
+    omegan[l] = 1.0 + next / rho_n * drho_dh;
+  }
+  for (int l = 0; l < LANES; l++) {
+    if (done[l]) {
+      h[l] = hn[l];
+      rho[l] = rhon[l];
+      omega[l] = omegan[l];
+      if (hn[l] > r->hmax) r->hmax = hn[l];
+      r->sums++;
+    } else {
+      const double d[3] = {d0[l], d1[l], d2[l]};
+      solve_one(p, K, a0 + l, d, eta, tol, maxiter, r);
+    }
+  }
+}
+
 /* Solve particles begin ... end-1 in place (a failing particle keeps its
- * h). */
+ * h), LANES at a time where it can. */
 SPH_INLINE range_result solve_range_as(sph_particles *p,
                                       const sph_kernel_type *K, size_t begin,
                                       size_t end, double eta, double tol,
                                       int maxiter) {
-  double *h = p->h->data, *rho = p->rho->data, *omega = p->omega->data;
   range_result r = {p->n, 0, 0.0};
-  for (size_t a = begin; a < end; a++) {
-    solution s;
-    if (solve_h(p, K, a, h[a], eta, tol, maxiter, &s) == SOLVED) {
-      h[a] = s.h;
-      rho[a] = s.rho;
-      omega[a] = 1.0 + s.h / s.rho * s.drho_dh;
-      if (s.h > r.hmax) r.hmax = s.h;
-    } else if (a < r.failed) {
-      r.failed = a;
-    }
-    r.sums += (unsigned long)s.sums;
-  }
+  size_t a = begin;
+  for (; a + LANES <= end; a += LANES)
+    solve_lanes(p, K, a, eta, tol, maxiter, &r);
+  for (; a < end; a++) solve_one(p, K, a, NULL, eta, tol, maxiter, &r);
   return r;
 }
 
@@ -316,7 +481,7 @@ int sph_density_variable(sph_particles *p, const sph_kernel_type *K,
      * again (h[failed] was left unchanged). */
     const size_t a = all.failed;
     solution s;
-    outcome why = solve_h(p, K, a, p->h->data[a], eta, tol, maxiter, &s);
+    outcome why = solve_h(p, K, a, p->h->data[a], NULL, eta, tol, maxiter, &s);
     return record_failure(p, K, a, why, &s, maxiter, err);
   }
   p->hmax = all.hmax;

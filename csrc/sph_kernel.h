@@ -75,23 +75,18 @@ int sph_kernel_lattice_ratio(const sph_kernel_type *K, double eta, double *s,
 double sph_lattice_sum(const char *name, double s);
 int sph_lattice_ratio(const char *name, double eta, double *s);
 
-/* The M4 cubic spline (Monaghan 1992): w, w', w'' in polynomial form (a
- * branch-free form, s = max(2 - q, 0), t = max(1 - q, 0), w = s^3/4 - t^3,
- * measured no faster and is less accurate near q = 0). */
+/* The M4 cubic spline (Monaghan 1992): w, w', w'' in polynomial form,
+ * each piece evaluated and the one of q's interval selected, so that a loop
+ * over particles vectorises (a branch-free form, s = max(2 - q, 0),
+ * t = max(1 - q, 0), w = s^3/4 - t^3, is less accurate near q = 0). */
 SPH_INLINE void sph_cubic_spline_w(double q, double *w, double *dw,
                                       double *d2w) {
   const double s = 2.0 - q;
-  if (q < 1.0) {
-    *w = 1.0 - 1.5 * q * q + 0.75 * q * q * q;
-    *dw = -3.0 * q + 2.25 * q * q;
-    *d2w = -3.0 + 4.5 * q;
-  } else if (q < 2.0) {
-    *w = 0.25 * s * s * s;
-    *dw = -0.75 * s * s;
-    *d2w = 1.5 * s;
-  } else {
-    *w = *dw = *d2w = 0.0;
-  }
+  const int inner = q < 1.0, outer = q < 2.0;
+  *w = inner ? 1.0 - 1.5 * q * q + 0.75 * q * q * q
+             : outer ? 0.25 * s * s * s : 0.0;
+  *dw = inner ? -3.0 * q + 2.25 * q * q : outer ? -0.75 * s * s : 0.0;
+  *d2w = inner ? -3.0 + 4.5 * q : outer ? 1.5 * s : 0.0;
 }
 
 SPH_INLINE double sph_positive(double y) { return y > 0.0 ? y : 0.0; }
