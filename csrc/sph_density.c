@@ -372,12 +372,8 @@ SPH_INLINE void solve_lanes(sph_particles *p, const sph_kernel_type *K,
   SPH_PRAGMA(omp simd)
   for (int l = 0; l < LANES; l++) {
     const double x = h[l], inv_x = inv_h[l], target = eta * m[l];
-    const kernel_sums s = {s0[l], s1[l], s2[l]};
-    double d[3];
-    derivatives(sigma, inv_x, s, d);
-    d0[l] = d[0];
-    d1[l] = d[1];
-    d2[l] = d[2];
+    derivatives(sigma, inv_x, s0[l], s1[l], s2[l], &d0[l], &d1[l], &d2[l]);
+    const double d[3] = {d0[l], d1[l], d2[l]};
     const double f = d[0] - target * inv_x,
                  fp = d[1] + target * inv_x * inv_x;
     const double lo = f < 0.0 ? x : 0.0, hi = f < 0.0 ? cap : x;
