@@ -4,7 +4,7 @@ CC ?= cc
 # instruction (no errno to set), which changes no result.  No -ffast-math:
 # it would break the IEEE checks and bit-reproducibility; no -march=native:
 # the build must run on any x86-64 (sphpy/_build.py uses the same flags).
-CFLAGS ?= -O3 -fno-math-errno
+CFLAGS ?= -O3 -fno-math-errno -ffp-contract=off
 WARN = -std=c99 -Wall -Wextra -Werror -pedantic
 # -fopenmp if $(CC) compiles and links an OpenMP program, else nothing: a
 # single-threaded build (the pragmas vanish without _OPENMP).  `make OPENMP=`

@@ -423,7 +423,7 @@ SPH_INLINE range_result solve_range_as(sph_particles *p,
 }
 
 /* solve_range_as compiled for each kernel (sph_kernel.h). */
-static range_result solve_range(sph_particles *p, const sph_kernel_type *K,
+SPH_VECTOR_CLONES static range_result solve_range(sph_particles *p, const sph_kernel_type *K,
                                 size_t begin, size_t end, double eta,
                                 double tol, int maxiter) {
   range_result r = {p->n, 0, 0.0};

@@ -52,6 +52,9 @@
 
 #define CHUNK 512
 
+/* Particles whose walks are taken together (visit_lanes). */
+#define LANES 8
+
 /* The fields of one particle that its pairs need. */
 typedef struct {
   double x, v, u, m, P, rho, c, prho2, inv_h;
@@ -184,8 +187,99 @@ SPH_INLINE void visit_pair(const context *C, const particle *A, sums *s,
   C->heat[k] -= A->m * (t.cond + t.visc_heat);
 }
 
-/* The walks of particles begin ... end-1 with kernel K; returns the
- * longest (in particles). */
+/* The walks of particle i from j = j0 on (to the right, then its
+ * leftward pairs from j = j_left on), adding its sums to s; returns the
+ * longest walk (in particles).  j0 = j_left = 1 is the whole walk. */
+SPH_INLINE size_t walk_from(const context *C, size_t i, size_t j0,
+                            size_t j_left, sums *s, pass P) {
+  const double *x = C->x, *h = C->h, support = C->support;
+  const particle A = load(C, i, P);
+  const double reach = support * h[i];
+  size_t b, longest = 0;
+  for (b = i + j0; b < C->n && x[b] - A.x < reach; b++)
+    visit_pair(C, &A, s, b, P);
+  if (b - 1 - i > longest) longest = b - 1 - i;
+  /* Leftwards only the pairs that the left member's walk left out. */
+  for (b = i + 1 - j_left; b > 0 && A.x - x[b - 1] < reach; b--)
+    if (!(A.x - x[b - 1] < support * h[b - 1]))
+      visit_pair(C, &A, s, b - 1, P);
+  if (i - b > longest) longest = i - b;
+  return longest;
+}
+
+/* Pair (a, a + j) of lane l in a block's walk (`in` is whether it takes
+ * part, else the sums keep their values). */
+SPH_INLINE void lane_pair(const context *C, size_t a, size_t k, int in,
+                          double *acc, double *div, double *heat, pass P) {
+  const particle A = load(C, a, P), B = load(C, k, P);
+  const pair_terms t = terms(C, &A, &B, A.x - B.x, P);
+  *acc += in ? B.m * t.force : 0.0;
+  *div += in ? B.m * t.vab * t.dWa : 0.0;
+  *heat += in ? B.m * (t.cond - t.visc_heat) : 0.0;
+  C->acc[k] = in ? C->acc[k] - A.m * t.force : C->acc[k];
+  C->div[k] = in ? C->div[k] + A.m * t.vab * t.dWb : C->div[k];
+  C->heat[k] = in ? C->heat[k] - A.m * (t.cond + t.visc_heat) : C->heat[k];
+}
+
+/* The walks of the LANES particles i0 ... i0+LANES-1 at once, for the
+ * compiler to vectorise across them: step j visits pair (a, a + j) of
+ * every particle a whose right walk has not stopped, then the leftward
+ * pairs (a - j, a) that a - j's walk left out.  Pairs that a walk meets
+ * beyond the arrays' ends are left to walk_from.  The forces' sums are
+ * those of the walks one by one, added in another order (round-off). */
+SPH_INLINE size_t visit_lanes(const context *C, size_t i0, pass P) {
+  const size_t n = C->n;
+  const double *x = C->x, *h = C->h, support = C->support;
+  double reach[LANES], acc[LANES], div[LANES], heat[LANES];
+  for (int l = 0; l < LANES; l++) {
+    reach[l] = support * h[i0 + l];
+    acc[l] = div[l] = heat[l] = 0.0;
+  }
+  size_t right = 1, left = 1; /* the first j not visited */
+  for (; i0 + LANES - 1 + right < n; right++) {
+    const size_t j = right;
+    int any = 0;
+    SPH_PRAGMA(omp simd reduction(| : any))
+    for (int l = 0; l < LANES; l++) {
+      const size_t a = i0 + (size_t)l;
+      const int in = x[a + j] - x[a] < reach[l];
+      lane_pair(C, a, a + j, in, &acc[l], &div[l], &heat[l], P);
+      any |= in;
+    }
+    if (!any) break;
+  }
+  for (; left <= i0; left++) {
+    const size_t j = left;
+    int any = 0, some = 0;
+    SPH_PRAGMA(omp simd reduction(| : any, some))
+    for (int l = 0; l < LANES; l++) {
+      const size_t a = i0 + (size_t)l;
+      const double dx = x[a] - x[a - j];
+      any |= dx < reach[l];
+      some |= (dx < reach[l]) & !(dx < support * h[a - j]);
+    }
+    if (!any) break;
+    if (!some) continue;
+    SPH_PRAGMA(omp simd)
+    for (int l = 0; l < LANES; l++) {
+      const size_t a = i0 + (size_t)l;
+      const double dx = x[a] - x[a - j];
+      const int in = (dx < reach[l]) & !(dx < support * h[a - j]);
+      lane_pair(C, a, a - j, in, &acc[l], &div[l], &heat[l], P);
+    }
+  }
+  size_t longest = (right > left ? right : left) - 1;
+  for (int l = 0; l < LANES; l++) {
+    sums s = {acc[l], div[l], heat[l]};
+    const size_t walk = walk_from(C, i0 + (size_t)l, right, left, &s, P);
+    if (walk > longest) longest = walk;
+    add_sums(C, i0 + (size_t)l, &s, P);
+  }
+  return longest;
+}
+
+/* The walks of particles begin ... end-1 with kernel K, LANES at a time
+ * but in cd10's pass; returns the longest (in particles). */
 SPH_INLINE size_t visit_chunk_as(const context *shared,
                                  const sph_kernel_type *K, size_t begin,
                                  size_t end, pass P) {
@@ -194,28 +288,23 @@ SPH_INLINE size_t visit_chunk_as(const context *shared,
   context local = *shared;
   local.K = K;
   const context *C = &local;
-  const double *x = C->x, *h = C->h, support = C->support;
-  size_t longest = 0;
-  for (size_t i = begin; i < end; i++) {
-    const particle A = load(C, i, P);
-    const double reach = support * h[i];
+  size_t longest = 0, i = begin;
+  if (P != PASS_CD10)
+    for (; i + LANES <= end; i += LANES) {
+      const size_t walk = visit_lanes(C, i, P);
+      if (walk > longest) longest = walk;
+    }
+  for (; i < end; i++) {
     sums s = {0.0, 0.0, 0.0};
-    size_t b;
-    for (b = i + 1; b < C->n && x[b] - A.x < reach; b++)
-      visit_pair(C, &A, &s, b, P);
-    if (b - 1 - i > longest) longest = b - 1 - i;
-    /* Leftwards only the pairs that the left member's walk left out. */
-    for (b = i; b > 0 && A.x - x[b - 1] < reach; b--)
-      if (!(A.x - x[b - 1] < support * h[b - 1]))
-        visit_pair(C, &A, &s, b - 1, P);
-    if (i - b > longest) longest = i - b;
+    const size_t walk = walk_from(C, i, 1, 1, &s, P);
+    if (walk > longest) longest = walk;
     add_sums(C, i, &s, P);
   }
   return longest;
 }
 
 /* visit_chunk_as compiled for each kernel (sph_kernel.h) and pass. */
-static size_t visit_chunk(const context *shared, size_t begin, size_t end) {
+SPH_VECTOR_CLONES static size_t visit_chunk(const context *shared, size_t begin, size_t end) {
   size_t longest = 0;
 #define SPH_KERNEL_BODY_ longest = visit_chunk_as(shared, &k, begin, end, P)
   switch (shared->pass) {

@@ -27,6 +27,24 @@
 #define SPH_INLINE static inline
 #endif
 
+/* For the functions that hold the loops over lanes of particles (the
+ * density and force walks): compiled three times, for AVX-512
+ * (x86-64-v4), AVX2 (v3) and any x86-64, and the widest the machine has
+ * picked when the library loads (GCC's function multiversioning), so that
+ * the loops vectorise to the machine's vectors in a build that runs
+ * anywhere.  Every version gives the same results: the same IEEE
+ * operations in the same order, none contracted into a fused multiply-add
+ * (-ffp-contract=off in the Makefile and sphpy/_build.py). */
+#ifdef SPH_VECTOR_CLONES
+/* given (-DSPH_VECTOR_CLONES= builds one version, for the tests) */
+#elif defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
+    defined(__gnu_linux__)
+#define SPH_VECTOR_CLONES \
+  __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#else
+#define SPH_VECTOR_CLONES
+#endif
+
 typedef enum {
   SPH_KERNEL_CUBIC_SPLINE,
   SPH_KERNEL_QUARTIC,
