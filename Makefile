@@ -1,10 +1,15 @@
 # sphpy: the C engine (build/SPH, build/libsph.so), its C tests and helpers.
 CC ?= cc
-# -O3 vectorises the checks' loops; -fno-math-errno lets sqrt be one
-# instruction (no errno to set), which changes no result.  No -ffast-math:
+# -O3 vectorises the checks' loops and the walks over lanes of particles;
+# -fno-math-errno lets sqrt be one instruction (no errno to set), and
+# -fno-trapping-math lets the lanes' selected terms be computed for every
+# lane (no floating-point trap is ever enabled): neither changes a result.
+# -ffp-contract=off: no fused multiply-adds, so that the AVX2 and AVX-512
+# versions of the walks (SPH_VECTOR_CLONES) give the results of the
+# baseline one.  No -ffast-math:
 # it would break the IEEE checks and bit-reproducibility; no -march=native:
 # the build must run on any x86-64 (sphpy/_build.py uses the same flags).
-CFLAGS ?= -O3 -fno-math-errno -ffp-contract=off
+CFLAGS ?= -O3 -fno-math-errno -fno-trapping-math -ffp-contract=off
 WARN = -std=c99 -Wall -Wextra -Werror -pedantic
 # -fopenmp if $(CC) compiles and links an OpenMP program, else nothing: a
 # single-threaded build (the pragmas vanish without _OPENMP).  `make OPENMP=`

@@ -47,6 +47,7 @@
  */
 #include "sph_forces.h"
 
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -102,12 +103,13 @@ typedef struct {
   double force, vab, dWa, dWb, cond, visc_heat;
 } pair_terms;
 
-SPH_INLINE pair_terms terms(const context *C, const particle *A,
+SPH_INLINE pair_terms terms(const context *C, const sph_kernel_type *K,
+                            const particle *A,
                             const particle *B, double dx, pass P) {
   pair_terms t;
   const double r = fabs(dx), rhat = copysign(1.0, dx);
-  t.dWa = rhat * gradient(C->K, r, A->inv_h);
-  t.dWb = rhat * gradient(C->K, r, B->inv_h);
+  t.dWa = rhat * gradient(K, r, A->inv_h);
+  t.dWb = rhat * gradient(K, r, B->inv_h);
   const double dWbar = 0.5 * (t.dWa + t.dWb);
   const double inv_rhobar = 1.0 / (0.5 * (A->rho + B->rho));
   t.vab = A->v - B->v;
@@ -119,14 +121,11 @@ SPH_INLINE pair_terms terms(const context *C, const particle *A,
       P == PASS_SWITCHED ? 0.5 * (A->alpha + B->alpha) : C->alpha;
   const double visc = alpha * vsig * vapp * inv_rhobar * dWbar;
   t.force = visc - (A->prho2 * t.dWa + B->prho2 * t.dWb);
-  if (C->energy) {
-    const double vsig_u = sqrt(fabs(A->P - B->P) * inv_rhobar);
-    const double flux = rhat * dWbar * inv_rhobar;
-    t.cond = C->alpha_u * vsig_u * (A->u - B->u) * flux;
-    t.visc_heat = 0.5 * alpha * vsig * vapp * vapp * flux;
-  } else {
-    t.cond = t.visc_heat = 0.0;
-  }
+  /* Selected, not branched on, so that the loops over lanes vectorise. */
+  const double vsig_u = sqrt(fabs(A->P - B->P) * inv_rhobar);
+  const double flux = rhat * dWbar * inv_rhobar;
+  t.cond = C->energy ? C->alpha_u * vsig_u * (A->u - B->u) * flux : 0.0;
+  t.visc_heat = C->energy ? 0.5 * alpha * vsig * vapp * vapp * flux : 0.0;
   return t;
 }
 
@@ -136,13 +135,13 @@ typedef struct {
   double aab, dWa, dWb, vsig;
 } cd10_terms;
 
-SPH_INLINE cd10_terms cd10_pair(const context *C, const particle *A,
+SPH_INLINE cd10_terms cd10_pair(const sph_kernel_type *K, const particle *A,
                                 const particle *B, double dx) {
   cd10_terms t;
   const double r = fabs(dx), rhat = copysign(1.0, dx);
   const double vdotr = (A->v - B->v) * rhat;
-  t.dWa = rhat * gradient(C->K, r, A->inv_h);
-  t.dWb = rhat * gradient(C->K, r, B->inv_h);
+  t.dWa = rhat * gradient(K, r, A->inv_h);
+  t.dWb = rhat * gradient(K, r, B->inv_h);
   t.aab = A->dv - B->dv;
   t.vsig = 0.5 * (A->c + B->c) - (vdotr < 0.0 ? vdotr : 0.0);
   return t;
@@ -171,14 +170,14 @@ SPH_INLINE void visit_pair(const context *C, const particle *A, sums *s,
                            size_t k, pass P) {
   const particle B = load(C, k, P);
   if (P == PASS_CD10) {
-    const cd10_terms t = cd10_pair(C, A, &B, A->x - B.x);
+    const cd10_terms t = cd10_pair(C->K, A, &B, A->x - B.x);
     s->acc += B.m * t.aab * t.dWa;
     s->heat = larger(s->heat, t.vsig);
     C->acc[k] += A->m * t.aab * t.dWb;
     C->heat[k] = larger(C->heat[k], t.vsig);
     return;
   }
-  const pair_terms t = terms(C, A, &B, A->x - B.x, P);
+  const pair_terms t = terms(C, C->K, A, &B, A->x - B.x, P);
   s->acc += B.m * t.force;
   s->div += B.m * t.vab * t.dWa;
   s->heat += B.m * (t.cond - t.visc_heat);
@@ -209,16 +208,19 @@ SPH_INLINE size_t walk_from(const context *C, size_t i, size_t j0,
 
 /* Pair (a, a + j) of lane l in a block's walk (`in` is whether it takes
  * part, else the sums keep their values). */
-SPH_INLINE void lane_pair(const context *C, size_t a, size_t k, int in,
+SPH_INLINE void lane_pair(const context *C, const sph_kernel_type *K,
+                          size_t a, size_t k, int in,
                           double *acc, double *div, double *heat, pass P) {
   const particle A = load(C, a, P), B = load(C, k, P);
-  const pair_terms t = terms(C, &A, &B, A.x - B.x, P);
-  *acc += in ? B.m * t.force : 0.0;
-  *div += in ? B.m * t.vab * t.dWa : 0.0;
-  *heat += in ? B.m * (t.cond - t.visc_heat) : 0.0;
-  C->acc[k] = in ? C->acc[k] - A.m * t.force : C->acc[k];
-  C->div[k] = in ? C->div[k] + A.m * t.vab * t.dWb : C->div[k];
-  C->heat[k] = in ? C->heat[k] - A.m * (t.cond + t.visc_heat) : C->heat[k];
+  const pair_terms t = terms(C, K, &A, &B, A.x - B.x, P);
+  /* Out of the walk: + -0.0 and - +0.0, which leave every double as it
+   * is (the stores then need no mask). */
+  *acc += in ? B.m * t.force : -0.0;
+  *div += in ? B.m * t.vab * t.dWa : -0.0;
+  *heat += in ? B.m * (t.cond - t.visc_heat) : -0.0;
+  C->acc[k] -= in ? A.m * t.force : 0.0;
+  C->div[k] += in ? A.m * t.vab * t.dWb : -0.0;
+  C->heat[k] -= in ? A.m * (t.cond + t.visc_heat) : 0.0;
 }
 
 /* The walks of the LANES particles i0 ... i0+LANES-1 at once, for the
@@ -227,7 +229,8 @@ SPH_INLINE void lane_pair(const context *C, size_t a, size_t k, int in,
  * pairs (a - j, a) that a - j's walk left out.  Pairs that a walk meets
  * beyond the arrays' ends are left to walk_from.  The forces' sums are
  * those of the walks one by one, added in another order (round-off). */
-SPH_INLINE size_t visit_lanes(const context *C, size_t i0, pass P) {
+SPH_INLINE size_t visit_lanes(const context *C, const sph_kernel_type *K,
+                              size_t i0, pass P) {
   const size_t n = C->n;
   const double *x = C->x, *h = C->h, support = C->support;
   double reach[LANES], acc[LANES], div[LANES], heat[LANES];
@@ -236,17 +239,21 @@ SPH_INLINE size_t visit_lanes(const context *C, size_t i0, pass P) {
     acc[l] = div[l] = heat[l] = 0.0;
   }
   size_t right = 1, left = 1; /* the first j not visited */
+  /* The right walks' length first (a comparison per lane), then the pairs. */
   for (; i0 + LANES - 1 + right < n; right++) {
-    const size_t j = right;
     int any = 0;
     SPH_PRAGMA(omp simd reduction(| : any))
+    for (int l = 0; l < LANES; l++)
+      any |= x[i0 + l + right] - x[i0 + l] < reach[l];
+    if (!any) break;
+  }
+  for (size_t j = 1; j < right; j++) {
+    SPH_PRAGMA(omp simd)
     for (int l = 0; l < LANES; l++) {
       const size_t a = i0 + (size_t)l;
       const int in = x[a + j] - x[a] < reach[l];
-      lane_pair(C, a, a + j, in, &acc[l], &div[l], &heat[l], P);
-      any |= in;
+      lane_pair(C, K, a, a + j, in, &acc[l], &div[l], &heat[l], P);
     }
-    if (!any) break;
   }
   for (; left <= i0; left++) {
     const size_t j = left;
@@ -265,7 +272,7 @@ SPH_INLINE size_t visit_lanes(const context *C, size_t i0, pass P) {
       const size_t a = i0 + (size_t)l;
       const double dx = x[a] - x[a - j];
       const int in = (dx < reach[l]) & !(dx < support * h[a - j]);
-      lane_pair(C, a, a - j, in, &acc[l], &div[l], &heat[l], P);
+      lane_pair(C, K, a, a - j, in, &acc[l], &div[l], &heat[l], P);
     }
   }
   size_t longest = (right > left ? right : left) - 1;
@@ -291,7 +298,7 @@ SPH_INLINE size_t visit_chunk_as(const context *shared,
   size_t longest = 0, i = begin;
   if (P != PASS_CD10)
     for (; i + LANES <= end; i += LANES) {
-      const size_t walk = visit_lanes(C, i, P);
+      const size_t walk = visit_lanes(C, K, i, P);
       if (walk > longest) longest = walk;
     }
   for (; i < end; i++) {
@@ -366,12 +373,12 @@ SPH_INLINE void image_pair(const context *C, const particle *A, sums *s,
   B.v *= im.vsign;
   if (C->pass == PASS_CD10) {
     B.dv *= im.vsign; /* a mirrored acceleration: a' = -a_j at a wall */
-    const cd10_terms t = cd10_pair(C, A, &B, A->x - B.x);
+    const cd10_terms t = cd10_pair(C->K, A, &B, A->x - B.x);
     s->acc += B.m * t.aab * t.dWa;
     s->heat = larger(s->heat, t.vsig);
     return;
   }
-  const pair_terms t = terms(C, A, &B, A->x - B.x, C->pass);
+  const pair_terms t = terms(C, C->K, A, &B, A->x - B.x, C->pass);
   s->acc += B.m * t.force;
   s->div += B.m * t.vab * t.dWa;
   s->heat += B.m * (t.cond - t.visc_heat);
@@ -470,32 +477,40 @@ void sph_forces_prepare(sph_particles *p, size_t begin, size_t end) {
 }
 
 /* du/dt and dh/dt from the sums (div is held in dhdt, heat in dudt), and
- * under a switch (div v) into dalphadt. */
-static void finish_range(sph_particles *p, int energy, size_t begin,
-                         size_t end) {
+ * under a switch (div v) into dalphadt; returns the number of particles
+ * whose dv/dt or du/dt is not finite, counted in the same pass (a sum of
+ * 0 or 1, which vectorises). */
+static double finish_range(sph_particles *p, int energy, size_t begin,
+                           size_t end) {
   const double *h = p->h->data, *omega = p->omega->data, *rho = p->rho->data,
-               *prho2 = p->prho2->data;
+               *prho2 = p->prho2->data, *dvdt = p->dvdt->data;
   double *dudt = p->dudt->data, *dhdt = p->dhdt->data, *divv = p->dalphadt;
+  double bad = 0.0;
   for (size_t a = begin; a < end; a++) {
     dudt[a] = energy ? prho2[a] * dhdt[a] + dudt[a] : 0.0;
     if (divv != NULL) divv[a] = -dhdt[a] / (omega[a] * rho[a]);
     dhdt[a] = -h[a] * dhdt[a] / (omega[a] * rho[a]);
+    bad += fabs(dvdt[a]) <= DBL_MAX && fabs(dudt[a]) <= DBL_MAX ? 0.0 : 1.0;
   }
+  return bad;
 }
 
-static void finish(sph_particles *p, int energy, int threads) {
+static int finish(sph_particles *p, int energy, int threads) {
   const size_t n = p->n;
+  double bad = 0.0;
   if (threads == 1) {
-    finish_range(p, energy, 0, n);
-    return;
+    bad = finish_range(p, energy, 0, n);
+  } else {
+    SPH_PRAGMA(omp parallel for schedule(static) num_threads(threads) \
+               reduction(+ : bad))
+    for (size_t k = 0; k < sph_ranges(n); k++)
+      bad += finish_range(p, energy, k * SPH_RANGE, sph_range_end(k, n));
   }
-  SPH_PRAGMA(omp parallel for schedule(static) num_threads(threads))
-  for (size_t k = 0; k < sph_ranges(n); k++)
-    finish_range(p, energy, k * SPH_RANGE, sph_range_end(k, n));
+  return bad == 0.0;
 }
 
-void sph_forces(sph_particles *p, const sph_kernel_type *K,
-                const sph_forces_params *par, int energy) {
+int sph_forces(sph_particles *p, const sph_kernel_type *K,
+               const sph_forces_params *par, int energy) {
   const int threads = sph_threads(p);
   const double hmax = p->hmax;
   const context C = {K,
@@ -525,7 +540,7 @@ void sph_forces(sph_particles *p, const sph_kernel_type *K,
                      p->dudt->data};
   visit_pairs(&C, threads);
   visit_ends(&C, K->support * hmax, p->image_depth);
-  finish(p, energy, threads);
+  return finish(p, energy, threads);
 }
 
 void sph_forces_cd10(sph_particles *p, const sph_kernel_type *K) {

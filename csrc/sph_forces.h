@@ -21,9 +21,11 @@ void sph_forces_prepare(sph_particles *p, size_t begin, size_t end);
 /* dv/dt of every real particle and, if `energy`, du/dt (else du/dt = 0).
  * With p->alpha's alpha_ab under a switch, which also gets (div v) in
  * p->dalphadt.  Needs rho, Omega, P, c and hmax, and sph_forces_prepare on
- * every particle; visits the images beyond the ends itself. */
-void sph_forces(sph_particles *p, const sph_kernel_type *K,
-                const sph_forces_params *par, int energy);
+ * every particle; visits the images beyond the ends itself.  Returns 1
+ * if every dv/dt and du/dt is finite, else 0 (checked as they are
+ * finished, so that the caller looks for the culprit only then). */
+int sph_forces(sph_particles *p, const sph_kernel_type *K,
+               const sph_forces_params *par, int energy);
 
 /* cd10's second pass over the pair set (docs/physics.md 7.4), after
  * sph_forces: sum_b m_b a_ab W'_ab(h_a) into p->target and the largest

@@ -402,19 +402,32 @@ static int check_density_and_pressure(sph_sim *sim) {
   return status;
 }
 
-/* The EOS, the checks of Omega, rho and P, and the forces' preparation of
- * a range just solved for h: one pass over memory instead of six
- * (measured: 10% of a step at N = 1e5).  A range that fails a check marks
- * the evaluation suspect, and check_density_and_pressure then finds the
- * first culprit; what the EOS and the preparation make of it is never
- * used. */
+/* Whether the state (x, v, u) of particles begin ... end-1 is within its
+ * bounds (check_state finds the culprit). */
+static int state_within(const sph_sim *sim, size_t begin, size_t end) {
+  const sph_particles *p = sim->p;
+  const size_t n = end - begin;
+  const double half = 0.5 * p->width;
+  return all_within(p->x.vector.data + begin, n, -half, half) &&
+         all_within(p->v.vector.data + begin, n, -DBL_MAX, DBL_MAX) &&
+         all_within(p->u->data + begin, n,
+                    sim->eos->evolves_energy ? 0.0 : -DBL_MAX, DBL_MAX);
+}
+
+/* The checks of the state (x, v, u), the EOS, the checks of Omega, rho and
+ * P, and the forces' preparation of a range just solved for h: one pass
+ * over memory instead of nine (measured: 10% of a step at N = 1e5, and
+ * the state's own pass 10% more).  A range that fails a check marks the
+ * evaluation suspect, and evaluate() then finds the first culprit; what
+ * the EOS and the preparation make of it is never used. */
 static void eos_and_prepare(sph_particles *p, size_t begin, size_t end,
                             void *context) {
   sph_sim *sim = context;
   const size_t n = end - begin;
+  const int state = state_within(sim, begin, end);
   sim->eos->pressure(p, &sim->eos_par, begin, end);
   const double positive = nextafter(0.0, 1.0);
-  if (!(all_within(p->omega->data + begin, n, positive, DBL_MAX) &&
+  if (!(state && all_within(p->omega->data + begin, n, positive, DBL_MAX) &&
         all_within(p->rho->data + begin, n, positive, DBL_MAX) &&
         all_within(p->P->data + begin, n, -DBL_MAX, DBL_MAX))) {
     SPH_PRAGMA(omp atomic write)
@@ -423,21 +436,31 @@ static void eos_and_prepare(sph_particles *p, size_t begin, size_t end,
   sph_forces_prepare(p, begin, end);
 }
 
+/* The derivatives at the current state.  The state is checked in the
+ * density pass's ranges (eos_and_prepare): the h solve reads only x, on
+ * which no value makes it loop or fail to end, so when a range is suspect
+ * or the solve fails, a bad state is reported first (the cause), then the
+ * solve's failure, then a bad Omega, rho or P. */
 static int evaluate(void *context) {
   sph_sim *sim = context;
   sph_particles *p = sim->p;
   sph_error_record *err = &sim->err;
   int status =
       sph_particles_sort(p, sim->max_swaps, &sim->order_changes, err);
-  if (!status) status = check_state(sim);
-  sim->suspect = 0;
-  if (!status) status = solve_density(sim, eos_and_prepare);
-  if (!status && sim->suspect) status = check_density_and_pressure(sim);
   if (status) return status;
-  sph_forces(p, sim->kernel, &sim->forces_par, sim->eos->evolves_energy);
-  status = check_field(err, p->dvdt, "dvdt", "acceleration", 0);
-  if (!status && sim->eos->evolves_energy) /* else du/dt = 0 */
-    status = check_field(err, p->dudt, "dudt", "heating rate", 0);
+  sim->suspect = 0;
+  status = solve_density(sim, eos_and_prepare);
+  if (status || sim->suspect) {
+    const sph_error_record solve = *err;
+    if (check_state(sim)) return GSL_ERUNAWAY;
+    *err = solve;
+    if (!status) status = check_density_and_pressure(sim);
+  }
+  if (status) return status;
+  if (!sph_forces(p, sim->kernel, &sim->forces_par, sim->eos->evolves_energy)) {
+    status = check_field(err, p->dvdt, "dvdt", "acceleration", 0);
+    if (!status) status = check_field(err, p->dudt, "dudt", "heating rate", 0);
+  }
   if (status || p->alpha == NULL) return status;
   /* The switch: (div v) is in dalphadt; cd10 needs the accelerations. */
   if (sim->viscosity == SPH_VISCOSITY_CD10) sph_forces_cd10(p, sim->kernel);

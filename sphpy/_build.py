@@ -64,7 +64,7 @@ ffibuilder.set_source_pkgconfig(
         str(p.relative_to(ROOT)) for p in CSRC.glob("*.c") if p.name != "main.c"
     ),
     include_dirs=[str(CSRC)],
-    extra_compile_args=["-std=c99", "-O3", "-fno-math-errno", "-ffp-contract=off", *OPENMP],  # as the Makefile
+    extra_compile_args=["-std=c99", "-O3", "-fno-math-errno", "-fno-trapping-math", "-ffp-contract=off", *OPENMP],  # as the Makefile
     extra_link_args=OPENMP,
 )
 
