@@ -24,27 +24,35 @@ GSL_LIBS := $(shell pkg-config --libs gsl 2>/dev/null || echo -lgsl -lgslcblas)
 PYTHON := .venv/bin/python
 LIB_SRC := $(filter-out csrc/main.c,$(wildcard csrc/*.c))
 HEADERS := $(wildcard csrc/*.h)
+# The library's objects, compiled once (position-independent, so that the
+# shared library and every program link the same ones: the walks'
+# three versions make csrc/sph_density.c and sph_forces.c slow to compile).
+LIB_OBJ := $(patsubst csrc/%.c,build/obj/%.o,$(LIB_SRC))
+LINK = $(CC) $(CFLAGS) $(OPENMP)
 
 all: build/SPH build/libsph.so
 
-build:
-	mkdir -p build
+build build/obj build/sanitize/obj:
+	mkdir -p $@
 
-build/SPH: csrc/main.c $(LIB_SRC) $(HEADERS) | build
-	$(CC) $(WARN) $(CFLAGS) $(OPENMP) $(GSL_CFLAGS) -o $@ csrc/main.c $(LIB_SRC) $(GSL_LIBS) -lm
+build/obj/%.o: csrc/%.c $(HEADERS) | build/obj
+	$(CC) $(WARN) $(CFLAGS) $(OPENMP) -fPIC $(GSL_CFLAGS) -c -o $@ $<
 
-build/libsph.so: $(LIB_SRC) $(HEADERS) | build
-	$(CC) $(WARN) $(CFLAGS) $(OPENMP) -fPIC -shared $(GSL_CFLAGS) -o $@ $(LIB_SRC) $(GSL_LIBS) -lm
+build/SPH: csrc/main.c $(LIB_OBJ) $(HEADERS) | build
+	$(CC) $(WARN) $(CFLAGS) $(OPENMP) $(GSL_CFLAGS) -o $@ csrc/main.c $(LIB_OBJ) $(GSL_LIBS) -lm
 
-build/test_engine: tests/c/test_engine.c $(LIB_SRC) $(HEADERS) | build
-	$(CC) $(WARN) $(CFLAGS) $(OPENMP) -Icsrc $(GSL_CFLAGS) -o $@ tests/c/test_engine.c $(LIB_SRC) $(GSL_LIBS) -lm
+build/libsph.so: $(LIB_OBJ) | build
+	$(LINK) -shared -o $@ $(LIB_OBJ) $(GSL_LIBS) -lm
 
-build/test_scenes: tests/c/test_scenes.c $(LIB_SRC) $(HEADERS) | build
-	$(CC) $(WARN) $(CFLAGS) $(OPENMP) -Icsrc $(GSL_CFLAGS) -o $@ tests/c/test_scenes.c $(LIB_SRC) $(GSL_LIBS) -lm
+build/test_engine: tests/c/test_engine.c $(LIB_OBJ) $(HEADERS) | build
+	$(CC) $(WARN) $(CFLAGS) $(OPENMP) -Icsrc $(GSL_CFLAGS) -o $@ tests/c/test_engine.c $(LIB_OBJ) $(GSL_LIBS) -lm
+
+build/test_scenes: tests/c/test_scenes.c $(LIB_OBJ) $(HEADERS) | build
+	$(CC) $(WARN) $(CFLAGS) $(OPENMP) -Icsrc $(GSL_CFLAGS) -o $@ tests/c/test_scenes.c $(LIB_OBJ) $(GSL_LIBS) -lm
 
 # The step loop alone, for profilers and bench/run.py (bench/steps.c).
-build/bench_steps: bench/steps.c $(LIB_SRC) $(HEADERS) | build
-	$(CC) $(WARN) $(CFLAGS) $(OPENMP) -Icsrc $(GSL_CFLAGS) -o $@ bench/steps.c $(LIB_SRC) $(GSL_LIBS) -lm
+build/bench_steps: bench/steps.c $(LIB_OBJ) $(HEADERS) | build
+	$(CC) $(WARN) $(CFLAGS) $(OPENMP) -Icsrc $(GSL_CFLAGS) -o $@ bench/steps.c $(LIB_OBJ) $(GSL_LIBS) -lm
 
 check: build/test_engine build/test_scenes
 	./build/test_engine
@@ -53,12 +61,18 @@ check: build/test_engine build/test_scenes
 # AddressSanitizer and UBSan builds of the C tests and the binary, with
 # OpenMP, run on the tests, a short run, a run on two threads (N = 19998: the
 # parallel loops start at 4096 particles), and error paths (exit 3 expected).
-SANITIZE = -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all
-sanitize: | build
-	mkdir -p build/sanitize
-	$(CC) $(WARN) $(SANITIZE) $(OPENMP) $(GSL_CFLAGS) -o build/sanitize/SPH csrc/main.c $(LIB_SRC) $(GSL_LIBS) -lm
-	$(CC) $(WARN) $(SANITIZE) $(OPENMP) -Icsrc $(GSL_CFLAGS) -o build/sanitize/test_engine tests/c/test_engine.c $(LIB_SRC) $(GSL_LIBS) -lm
-	$(CC) $(WARN) $(SANITIZE) $(OPENMP) -Icsrc $(GSL_CFLAGS) -o build/sanitize/test_scenes tests/c/test_scenes.c $(LIB_SRC) $(GSL_LIBS) -lm
+# One version of the walks (SPH_VECTOR_CLONES empty): the sanitizers see the
+# same lanes code in each, and three would triple the build's minutes.
+SANITIZE = -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=all \
+  -DSPH_VECTOR_CLONES=
+SANITIZE_OBJ := $(patsubst csrc/%.c,build/sanitize/obj/%.o,$(LIB_SRC))
+build/sanitize/obj/%.o: csrc/%.c $(HEADERS) | build/sanitize/obj
+	$(CC) $(WARN) $(SANITIZE) $(OPENMP) $(GSL_CFLAGS) -c -o $@ $<
+
+sanitize: $(SANITIZE_OBJ)
+	$(CC) $(WARN) $(SANITIZE) $(OPENMP) $(GSL_CFLAGS) -o build/sanitize/SPH csrc/main.c $(SANITIZE_OBJ) $(GSL_LIBS) -lm
+	$(CC) $(WARN) $(SANITIZE) $(OPENMP) -Icsrc $(GSL_CFLAGS) -o build/sanitize/test_engine tests/c/test_engine.c $(SANITIZE_OBJ) $(GSL_LIBS) -lm
+	$(CC) $(WARN) $(SANITIZE) $(OPENMP) -Icsrc $(GSL_CFLAGS) -o build/sanitize/test_scenes tests/c/test_scenes.c $(SANITIZE_OBJ) $(GSL_LIBS) -lm
 	./build/sanitize/test_engine
 	./build/sanitize/test_scenes
 	./build/sanitize/SPH -N 90 -e ideal -t 0.02 -q -f build/sanitize/run.tsv

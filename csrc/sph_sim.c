@@ -402,8 +402,8 @@ static int check_density_and_pressure(sph_sim *sim) {
   return status;
 }
 
-/* Whether the state (x, v, u) of particles begin ... end-1 is within its
- * bounds (check_state finds the culprit). */
+/* Whether the state (x, v, u, and alpha under a switch) of particles
+ * begin ... end-1 is within its bounds (check_state finds the culprit). */
 static int state_within(const sph_sim *sim, size_t begin, size_t end) {
   const sph_particles *p = sim->p;
   const size_t n = end - begin;
@@ -411,7 +411,9 @@ static int state_within(const sph_sim *sim, size_t begin, size_t end) {
   return all_within(p->x.vector.data + begin, n, -half, half) &&
          all_within(p->v.vector.data + begin, n, -DBL_MAX, DBL_MAX) &&
          all_within(p->u->data + begin, n,
-                    sim->eos->evolves_energy ? 0.0 : -DBL_MAX, DBL_MAX);
+                    sim->eos->evolves_energy ? 0.0 : -DBL_MAX, DBL_MAX) &&
+         (p->alpha == NULL ||
+          all_within(p->alpha + begin, n, -DBL_MAX, DBL_MAX));
 }
 
 /* The checks of the state (x, v, u), the EOS, the checks of Omega, rho and
