@@ -208,31 +208,61 @@ const sph_integrator_type *sph_integrator_lookup(const char *name) {
   return NULL;
 }
 
+/* A least value and the lowest index that has it: the lexicographic
+ * minimum, which does not depend on the order in which ranges are
+ * combined, so that a parallel reduction finds the particle a loop over
+ * a = 0, 1, ... would (docs/physics.md 13.5). */
+typedef struct {
+  double value;
+  size_t index;
+} least;
+
+static inline least lesser(least a, least b) {
+  return b.value < a.value || (b.value == a.value && b.index < a.index) ? b
+                                                                        : a;
+}
+
+SPH_PRAGMA(omp declare reduction(lexmin : least : omp_out = lesser(omp_out, omp_in)) \
+           initializer(omp_priv = omp_orig))
+
+/* The two limits over particles begin ... end-1 into *courant and *force2
+ * (h / |a|, whose square root is the limit). */
+static void limits_range(const sph_particles *p, size_t begin, size_t end,
+                         least *courant, least *force2) {
+  const double *h = p->h->data, *c = p->c->data, *dvdt = p->dvdt->data;
+  least by_c = *courant, by_f = *force2; /* in registers: h may alias */
+  for (size_t a = begin; a < end; a++) {
+    /* c = 0 (cold gas) and dv/dt = 0 set no limit (docs/physics.md 10). */
+    const double dt_c = c[a] > 0.0 ? h[a] / c[a] : INFINITY,
+                 acc = fabs(dvdt[a]);
+    if (dt_c < by_c.value) by_c = (least){dt_c, a};
+    if (acc > 0.0 && h[a] / acc < by_f.value) by_f = (least){h[a] / acc, a};
+  }
+  *courant = by_c;
+  *force2 = by_f;
+}
+
 /* min_a min(h_a / c_a, sqrt(h_a / |a_a|)) = min(min_a h_a / c_a,
  * sqrt(min_a h_a / |a_a|)) exactly (sqrt is monotonic and correctly
  * rounded), which takes one square root instead of one per particle. */
 double sph_timestep(const sph_particles *p, double cfl, size_t *limiting) {
-  const double *h = p->h->data, *c = p->c->data, *dvdt = p->dvdt->data;
-  double courant = INFINITY, force2 = INFINITY;
-  size_t by_courant = 0, by_force = 0;
-  for (size_t a = 0; a < p->n; a++) {
-    /* c = 0 (cold gas) and dv/dt = 0 set no limit (docs/physics.md 10). */
-    const double dt_c = c[a] > 0.0 ? h[a] / c[a] : INFINITY,
-                 acc = fabs(dvdt[a]);
-    if (dt_c < courant) {
-      courant = dt_c;
-      by_courant = a;
-    }
-    if (acc > 0.0 && h[a] / acc < force2) {
-      force2 = h[a] / acc;
-      by_force = a;
-    }
+  const size_t n = p->n;
+  const int threads = sph_threads(p);
+  least courant = {INFINITY, 0}, force2 = {INFINITY, 0};
+  if (threads == 1) {
+    limits_range(p, 0, n, &courant, &force2);
+  } else {
+    SPH_PRAGMA(omp parallel for schedule(static) num_threads(threads) \
+               reduction(lexmin : courant, force2))
+    for (size_t k = 0; k < sph_ranges(n); k++)
+      limits_range(p, k * SPH_RANGE, sph_range_end(k, n), &courant, &force2);
   }
-  const double force = sqrt(force2);
-  if (force < courant || (force == courant && by_force < by_courant)) {
-    *limiting = by_force;
+  const double force = sqrt(force2.value);
+  if (force < courant.value ||
+      (force == courant.value && force2.index < courant.index)) {
+    *limiting = force2.index;
     return cfl * force;
   }
-  *limiting = by_courant;
-  return cfl * courant;
+  *limiting = courant.index;
+  return cfl * courant.value;
 }

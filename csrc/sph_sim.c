@@ -322,15 +322,39 @@ static int all_within(const double *f, size_t n, double lo, double hi) {
   return failed[0] + failed[1] + failed[2] + failed[3] == 0.0;
 }
 
-/* Check the state (x, v, u) before it is used. */
+/* Whether the state (x, v, u, and alpha under a switch) of particles
+ * begin ... end-1 is within its bounds (check_state finds the culprit). */
+static int state_within(const sph_sim *sim, size_t begin, size_t end) {
+  const sph_particles *p = sim->p;
+  const size_t n = end - begin;
+  const double half = 0.5 * p->width;
+  return all_within(p->x.vector.data + begin, n, -half, half) &&
+         all_within(p->v.vector.data + begin, n, -DBL_MAX, DBL_MAX) &&
+         all_within(p->u->data + begin, n,
+                    sim->eos->evolves_energy ? 0.0 : -DBL_MAX, DBL_MAX) &&
+         (p->alpha == NULL ||
+          all_within(p->alpha + begin, n, -DBL_MAX, DBL_MAX));
+}
+
+/* Check the state (x, v, u, alpha): its bounds over ranges (in parallel),
+ * and only if they fail a search for the first culprit. */
 static int check_state(sph_sim *sim) {
   const sph_particles *p = sim->p;
   sph_error_record *err = &sim->err;
   const double half = 0.5 * p->width, *x = p->x.vector.data,
                *v = p->v.vector.data, *u = p->u->data;
-  if (all_within(x, p->n, -half, half) && all_within(v, p->n, -DBL_MAX, DBL_MAX) &&
-      all_within(u, p->n, sim->eos->evolves_energy ? 0.0 : -DBL_MAX, DBL_MAX))
-    return GSL_SUCCESS;
+  const size_t n = p->n;
+  const int threads = sph_threads(p);
+  int within = 1;
+  if (threads == 1) {
+    within = state_within(sim, 0, n);
+  } else {
+    SPH_PRAGMA(omp parallel for schedule(static) num_threads(threads) \
+               reduction(& : within))
+    for (size_t k = 0; k < sph_ranges(n); k++)
+      within &= state_within(sim, k * SPH_RANGE, sph_range_end(k, n));
+  }
+  if (within) return GSL_SUCCESS;
   for (size_t a = 0; a < p->n; a++) {
     if (!isfinite(x[a]))
       return sph_error_failure(err, GSL_ERUNAWAY, "x", (long)a, x[a],
@@ -400,20 +424,6 @@ static int check_density_and_pressure(sph_sim *sim) {
   if (!status) status = check_field(err, p->rho, "rho", "density", 1);
   if (!status) status = check_field(err, p->P, "P", "pressure", 0);
   return status;
-}
-
-/* Whether the state (x, v, u, and alpha under a switch) of particles
- * begin ... end-1 is within its bounds (check_state finds the culprit). */
-static int state_within(const sph_sim *sim, size_t begin, size_t end) {
-  const sph_particles *p = sim->p;
-  const size_t n = end - begin;
-  const double half = 0.5 * p->width;
-  return all_within(p->x.vector.data + begin, n, -half, half) &&
-         all_within(p->v.vector.data + begin, n, -DBL_MAX, DBL_MAX) &&
-         all_within(p->u->data + begin, n,
-                    sim->eos->evolves_energy ? 0.0 : -DBL_MAX, DBL_MAX) &&
-         (p->alpha == NULL ||
-          all_within(p->alpha + begin, n, -DBL_MAX, DBL_MAX));
 }
 
 /* The checks of the state (x, v, u), the EOS, the checks of Omega, rho and
