@@ -35,7 +35,7 @@
 #define TAYLOR_MAX 1e-9
 
 /* Particles whose first kernel sum is computed together (lane_sums). */
-#define LANES 8
+#define LANES 16
 
 typedef struct {
   double s0, s1, s2; /* sum m w, sum m q w', sum m q^2 w'' */

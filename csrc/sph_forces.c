@@ -54,7 +54,7 @@
 #define CHUNK 512
 
 /* Particles whose walks are taken together (visit_lanes). */
-#define LANES 8
+#define LANES 16
 
 /* The fields of one particle that its pairs need. */
 typedef struct {
