@@ -19,7 +19,11 @@
  * larger ones are summed again).  The solve starts from the integrators'
  * prediction of h, and a step that leaves h at the root to round-off is
  * accepted without the sum that would confirm it (at_round_off), so that
- * in a step of the shock tube nearly every particle takes one sum.
+ * in a step of the shock tube nearly every particle takes one sum.  That
+ * common path, the first sum and the Newton step that ends the solve, is
+ * taken for LANES particles at once (lane_sums, solve_lanes), as loops over
+ * the lanes that the compiler vectorises (SPH_VECTOR_CLONES), with results
+ * bit-identical to those of one particle at a time (docs/physics.md 4.6).
  * Particles are independent, so the loop runs in parallel (OpenMP) with
  * results that do not depend on the number of threads.
  */
@@ -357,7 +361,7 @@ SPH_INLINE void solve_lanes(sph_particles *p, const sph_kernel_type *K,
   double reach[LANES], inv_h[LANES], s0[LANES], s1[LANES], s2[LANES];
   int valid = 1;
   for (int l = 0; l < LANES; l++) {
-    valid &= h[l] > 0.0 && h[l] <= cap;
+    valid &= (h[l] > 0.0) & (h[l] <= cap);
     reach[l] = K->support * h[l];
     inv_h[l] = 1.0 / h[l];
   }
@@ -393,6 +397,21 @@ SPH_INLINE void solve_lanes(sph_particles *p, const sph_kernel_type *K,
     hn[l] = next;
     rhon[l] = rho_n;
     omegan[l] = 1.0 + next / rho_n * drho_dh;
+  }
+  int all_done = 1;
+  for (int l = 0; l < LANES; l++) all_done &= done[l];
+  if (all_done) { /* the common case, as vector stores */
+    double hmax = r->hmax;
+    SPH_PRAGMA(omp simd reduction(max : hmax))
+    for (int l = 0; l < LANES; l++) {
+      h[l] = hn[l];
+      rho[l] = rhon[l];
+      omega[l] = omegan[l];
+      hmax = hn[l] > hmax ? hn[l] : hmax;
+    }
+    r->hmax = hmax;
+    r->sums += LANES;
+    return;
   }
   for (int l = 0; l < LANES; l++) {
     if (done[l]) {
