@@ -41,9 +41,9 @@
  * particles at once, written as loops over the lanes that the compiler
  * vectorises (SPH_VECTOR_CLONES: AVX-512, AVX2 or SSE2), every term
  * computed for every lane and the lanes out of their walk adding an exact
- * zero; measured at N = 1e5 (Sod, cubic spline, one thread), the force
- * pass took 23 ns per particle and evaluation scalar, about 12 with lanes.
- * cd10's pass walks one particle at a time.
+ * zero (measured at N = 1e5, Sod, cubic spline: 186 instructions per
+ * pair one walk at a time, 119 with lanes, AVX2's; bench/results).  cd10's
+ * pass walks one particle at a time.
  *
  * cd10 (Cullen & Dehnen 2010, docs/physics.md 7.4) makes a second pass over
  * the same pairs with the same walks, once the accelerations are known:
