@@ -54,6 +54,13 @@ build/test_scenes: tests/c/test_scenes.c $(LIB_OBJ) $(HEADERS) | build
 build/bench_steps: bench/steps.c $(LIB_OBJ) $(HEADERS) | build
 	$(CC) $(WARN) $(CFLAGS) $(OPENMP) -Icsrc $(GSL_CFLAGS) -o $@ bench/steps.c $(LIB_OBJ) $(GSL_LIBS) -lm
 
+# The binary with one version of the walks (SPH_VECTOR_CLONES empty) for one
+# architecture level, e.g. build/versions/SPH-x86-64-v3: tests/test_versions.py
+# checks that each gives the default build's results, byte for byte.
+build/versions/SPH-%: csrc/main.c $(LIB_SRC) $(HEADERS)
+	mkdir -p build/versions
+	$(CC) $(WARN) $(CFLAGS) -march=$* -DSPH_VECTOR_CLONES= $(OPENMP) $(GSL_CFLAGS) -o $@ csrc/main.c $(LIB_SRC) $(GSL_LIBS) -lm
+
 check: build/test_engine build/test_scenes
 	./build/test_engine
 	./build/test_scenes
