@@ -28,7 +28,6 @@ HEADERS := $(wildcard csrc/*.h)
 # shared library and every program link the same ones: the walks'
 # three versions make csrc/sph_density.c and sph_forces.c slow to compile).
 LIB_OBJ := $(patsubst csrc/%.c,build/obj/%.o,$(LIB_SRC))
-LINK = $(CC) $(CFLAGS) $(OPENMP)
 
 all: build/SPH build/libsph.so
 
@@ -42,7 +41,7 @@ build/SPH: csrc/main.c $(LIB_OBJ) $(HEADERS) | build
 	$(CC) $(WARN) $(CFLAGS) $(OPENMP) $(GSL_CFLAGS) -o $@ csrc/main.c $(LIB_OBJ) $(GSL_LIBS) -lm
 
 build/libsph.so: $(LIB_OBJ) | build
-	$(LINK) -shared -o $@ $(LIB_OBJ) $(GSL_LIBS) -lm
+	$(CC) $(CFLAGS) $(OPENMP) -shared -o $@ $(LIB_OBJ) $(GSL_LIBS) -lm
 
 build/test_engine: tests/c/test_engine.c $(LIB_OBJ) $(HEADERS) | build
 	$(CC) $(WARN) $(CFLAGS) $(OPENMP) -Icsrc $(GSL_CFLAGS) -o $@ tests/c/test_engine.c $(LIB_OBJ) $(GSL_LIBS) -lm

@@ -32,7 +32,6 @@
 
 #include <float.h>
 #include <math.h>
-#include <stddef.h>
 
 /* The largest accepted Newton step |d| / h finished by Taylor's formula:
  * the neglected terms are about 10 (d/h)^2 <= 1e-17 of Omega and rho. */
@@ -87,14 +86,44 @@ SPH_INLINE kernel_sums sums(const sph_particles *p, const sph_kernel_type *K,
   return r;
 }
 
+/* One side of lane_sums' walks: step j = 1, 2, ... adds neighbour a + side j
+ * (side = +1 or -1) of every lane whose walk reaches it into s0, s1, s2; a
+ * lane past its walk's end adds m = 0 times a finite kernel value, which
+ * leaves a sum unchanged.  Returns 0 if a walk would pass j = last, the
+ * end of the arrays. */
+SPH_INLINE int lane_side(const sph_kernel_type *K, const double *x,
+                         const double *m, int side, size_t last,
+                         const double reach[LANES], const double inv_h[LANES],
+                         double s0[LANES], double s1[LANES],
+                         double s2[LANES]) {
+  for (size_t j = 1;; j++) {
+    if (j > last) return 0;
+    const double *xb = side > 0 ? x + j : x - j, *mb = side > 0 ? m + j : m - j;
+    int any = 0;
+    SPH_PRAGMA(omp simd reduction(| : any))
+    for (int l = 0; l < LANES; l++) {
+      /* As sums(): the distance, then q, the same operations. */
+      const double dx = side > 0 ? xb[l] - x[l] : x[l] - xb[l],
+                   q = dx * inv_h[l], mj = mb[l];
+      const int in = dx < reach[l];
+      double w, dw, d2w;
+      sph_kernel_w(K, q, &w, &dw, &d2w);
+      const double mass = in ? mj : 0.0;
+      s0[l] += mass * w;
+      s1[l] += mass * q * dw;
+      s2[l] += mass * q * q * d2w;
+      any |= in;
+    }
+    if (!any) return 1;
+  }
+}
+
 /* The sums of the LANES particles a0 ... a0+LANES-1 at once (reach and
- * inv_h theirs), for the compiler to vectorise across particles: step j
- * adds neighbour a+j on the right and a-j on the left of every particle a
- * whose walk has not stopped, so each particle's sums are added in the
- * order of sums() above and are bit-identical to its.  A lane past its
- * walk's end adds m = 0 times a finite kernel value, which leaves a sum
- * unchanged.  Returns 0 (nothing written) if a walk would leave the arrays
- * or meet an image: those particles take sums(). */
+ * inv_h theirs), for the compiler to vectorise across particles: each
+ * side as sums() walks it, so each particle's sums are added in the order
+ * of sums() and are bit-identical to its.  Returns 0 (the sums unusable)
+ * if a walk would leave the arrays or meet an image: those particles take
+ * sums(). */
 SPH_INLINE int lane_sums(const sph_particles *p, const sph_kernel_type *K,
                          size_t a0, const double reach[LANES],
                          const double inv_h[LANES], double s0[LANES],
@@ -109,50 +138,18 @@ SPH_INLINE int lane_sums(const sph_particles *p, const sph_kernel_type *K,
   if (images) return 0;
   double w0, dw0, d2w0;
   sph_kernel_w(K, 0.0, &w0, &dw0, &d2w0);
-  double r0[LANES], r1[LANES], r2[LANES], l0[LANES], l1[LANES], l2[LANES];
+  double l0[LANES], l1[LANES], l2[LANES];
   for (int l = 0; l < LANES; l++) {
-    r0[l] = m[l] * w0;
-    r1[l] = r2[l] = l0[l] = l1[l] = l2[l] = 0.0;
+    s0[l] = m[l] * w0;
+    s1[l] = s2[l] = l0[l] = l1[l] = l2[l] = 0.0;
   }
-  for (size_t j = 1;; j++) {
-    if (a0 + LANES - 1 + j >= n) return 0;
-    int any = 0;
-    SPH_PRAGMA(omp simd reduction(| : any))
-    for (int l = 0; l < LANES; l++) {
-      const double dx = x[l + j] - x[l], q = dx * inv_h[l];
-      const int in = dx < reach[l];
-      double w, dw, d2w;
-      sph_kernel_w(K, q, &w, &dw, &d2w);
-      const double mb = in ? 1.0 * m[l + j] : 0.0;
-      r0[l] += mb * w;
-      r1[l] += mb * q * dw;
-      r2[l] += mb * q * q * d2w;
-      any |= in;
-    }
-    if (!any) break;
-  }
-  for (size_t j = 1;; j++) {
-    if (j > a0) return 0;
-    int any = 0;
-    SPH_PRAGMA(omp simd reduction(| : any))
-    for (int l = 0; l < LANES; l++) {
-      const double dx = x[l] - x[(ptrdiff_t)l - (ptrdiff_t)j],
-                   q = dx * inv_h[l];
-      const int in = dx < reach[l];
-      double w, dw, d2w;
-      sph_kernel_w(K, q, &w, &dw, &d2w);
-      const double mb = in ? m[(ptrdiff_t)l - (ptrdiff_t)j] : 0.0;
-      l0[l] += mb * w;
-      l1[l] += mb * q * dw;
-      l2[l] += mb * q * q * d2w;
-      any |= in;
-    }
-    if (!any) break;
-  }
+  if (!(lane_side(K, x, m, +1, n - a0 - LANES, reach, inv_h, s0, s1, s2) &&
+        lane_side(K, x, m, -1, a0, reach, inv_h, l0, l1, l2)))
+    return 0;
   for (int l = 0; l < LANES; l++) {
-    s0[l] = r0[l] + l0[l];
-    s1[l] = r1[l] + l1[l];
-    s2[l] = r2[l] + l2[l];
+    s0[l] += l0[l];
+    s1[l] += l1[l];
+    s2[l] += l2[l];
   }
   return 1;
 }
@@ -398,33 +395,26 @@ SPH_INLINE void solve_lanes(sph_particles *p, const sph_kernel_type *K,
     rhon[l] = rho_n;
     omegan[l] = 1.0 + next / rho_n * drho_dh;
   }
-  int all_done = 1;
-  for (int l = 0; l < LANES; l++) all_done &= done[l];
-  if (all_done) { /* the common case, as vector stores */
-    double hmax = r->hmax;
-    SPH_PRAGMA(omp simd reduction(max : hmax))
-    for (int l = 0; l < LANES; l++) {
-      h[l] = hn[l];
-      rho[l] = rhon[l];
-      omega[l] = omegan[l];
-      hmax = hn[l] > hmax ? hn[l] : hmax;
-    }
-    r->hmax = hmax;
-    r->sums += LANES;
-    return;
-  }
+  /* The lanes done stored (as vector selects), then the others solved on
+   * from their sums, each from its h as it was. */
+  double hmax = r->hmax;
+  int stored = 0;
+  SPH_PRAGMA(omp simd reduction(max : hmax) reduction(+ : stored))
   for (int l = 0; l < LANES; l++) {
-    if (done[l]) {
-      h[l] = hn[l];
-      rho[l] = rhon[l];
-      omega[l] = omegan[l];
-      if (hn[l] > r->hmax) r->hmax = hn[l];
-      r->sums++;
-    } else {
+    h[l] = done[l] ? hn[l] : h[l];
+    rho[l] = done[l] ? rhon[l] : rho[l];
+    omega[l] = done[l] ? omegan[l] : omega[l];
+    hmax = done[l] && hn[l] > hmax ? hn[l] : hmax;
+    stored += done[l];
+  }
+  r->hmax = hmax;
+  r->sums += (unsigned long)stored;
+  if (stored == LANES) return;
+  for (int l = 0; l < LANES; l++)
+    if (!done[l]) {
       const double d[3] = {d0[l], d1[l], d2[l]};
       solve_one(p, K, a0 + l, d, eta, tol, maxiter, r);
     }
-  }
 }
 
 /* Solve particles begin ... end-1 in place (a failing particle keeps its

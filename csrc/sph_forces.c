@@ -173,11 +173,28 @@ SPH_INLINE void add_sums(const context *C, size_t a, const sums *s, pass P) {
   C->heat[a] += s->heat;
 }
 
+/* Pair (A, B) with B the real particle k, from A's walk: A's sums (in
+ * registers) and B's arrays gain their terms if `in`, else keep their
+ * values (+ -0.0 and - +0.0 leave every double as it is, so the lanes'
+ * stores need no mask). */
+SPH_INLINE void pair_into(const context *C, const sph_kernel_type *K,
+                          const particle *A, size_t k, int in, double *acc,
+                          double *div, double *heat, pass P) {
+  const particle B = load(C, k, P);
+  const pair_terms t = terms(C, K, A, &B, A->x - B.x, P);
+  *acc += in ? B.m * t.force : -0.0;
+  *div += in ? B.m * t.vab * t.dWa : -0.0;
+  *heat += in ? B.m * (t.cond - t.visc_heat) : -0.0;
+  C->acc[k] -= in ? A->m * t.force : 0.0;
+  C->div[k] += in ? A->m * t.vab * t.dWb : -0.0;
+  C->heat[k] -= in ? A->m * (t.cond + t.visc_heat) : 0.0;
+}
+
 /* Pair (A, B) with B the real particle k: both gain their terms. */
 SPH_INLINE void visit_pair(const context *C, const particle *A, sums *s,
                            size_t k, pass P) {
-  const particle B = load(C, k, P);
   if (P == PASS_CD10) {
+    const particle B = load(C, k, P);
     const cd10_terms t = cd10_pair(C->K, A, &B, A->x - B.x);
     s->acc += B.m * t.aab * t.dWa;
     s->heat = larger(s->heat, t.vsig);
@@ -185,13 +202,7 @@ SPH_INLINE void visit_pair(const context *C, const particle *A, sums *s,
     C->heat[k] = larger(C->heat[k], t.vsig);
     return;
   }
-  const pair_terms t = terms(C, C->K, A, &B, A->x - B.x, P);
-  s->acc += B.m * t.force;
-  s->div += B.m * t.vab * t.dWa;
-  s->heat += B.m * (t.cond - t.visc_heat);
-  C->acc[k] -= A->m * t.force;
-  C->div[k] += A->m * t.vab * t.dWb;
-  C->heat[k] -= A->m * (t.cond + t.visc_heat);
+  pair_into(C, C->K, A, k, 1, &s->acc, &s->div, &s->heat, P);
 }
 
 /* The walks of particle i from j = j0 on (to the right, then its
@@ -212,23 +223,6 @@ SPH_INLINE size_t walk_from(const context *C, size_t i, size_t j0,
       visit_pair(C, &A, s, b - 1, P);
   if (i - b > longest) longest = i - b;
   return longest;
-}
-
-/* Pair (a, a + j) of lane l in a block's walk (`in` is whether it takes
- * part, else the sums keep their values). */
-SPH_INLINE void lane_pair(const context *C, const sph_kernel_type *K,
-                          size_t a, size_t k, int in,
-                          double *acc, double *div, double *heat, pass P) {
-  const particle A = load(C, a, P), B = load(C, k, P);
-  const pair_terms t = terms(C, K, &A, &B, A.x - B.x, P);
-  /* Out of the walk: + -0.0 and - +0.0, which leave every double as it
-   * is (the stores then need no mask). */
-  *acc += in ? B.m * t.force : -0.0;
-  *div += in ? B.m * t.vab * t.dWa : -0.0;
-  *heat += in ? B.m * (t.cond - t.visc_heat) : -0.0;
-  C->acc[k] -= in ? A.m * t.force : 0.0;
-  C->div[k] += in ? A.m * t.vab * t.dWb : -0.0;
-  C->heat[k] -= in ? A.m * (t.cond + t.visc_heat) : 0.0;
 }
 
 /* The walks of the LANES particles i0 ... i0+LANES-1 at once, for the
@@ -259,8 +253,9 @@ SPH_INLINE size_t visit_lanes(const context *C, const sph_kernel_type *K,
     SPH_PRAGMA(omp simd)
     for (int l = 0; l < LANES; l++) {
       const size_t a = i0 + (size_t)l;
-      const int in = x[a + j] - x[a] < reach[l];
-      lane_pair(C, K, a, a + j, in, &acc[l], &div[l], &heat[l], P);
+      const particle A = load(C, a, P);
+      pair_into(C, K, &A, a + j, x[a + j] - x[a] < reach[l], &acc[l],
+                &div[l], &heat[l], P);
     }
   }
   for (; left <= i0; left++) {
@@ -279,8 +274,9 @@ SPH_INLINE size_t visit_lanes(const context *C, const sph_kernel_type *K,
     for (int l = 0; l < LANES; l++) {
       const size_t a = i0 + (size_t)l;
       const double dx = x[a] - x[a - j];
-      const int in = (dx < reach[l]) & !(dx < support * h[a - j]);
-      lane_pair(C, K, a, a - j, in, &acc[l], &div[l], &heat[l], P);
+      const particle A = load(C, a, P);
+      pair_into(C, K, &A, a - j, (dx < reach[l]) & !(dx < support * h[a - j]),
+                &acc[l], &div[l], &heat[l], P);
     }
   }
   size_t longest = (right > left ? right : left) - 1;
@@ -517,37 +513,43 @@ static int finish(sph_particles *p, int energy, int threads) {
   return bad == 0.0;
 }
 
+/* The context of a pass over p's pairs with kernel K: the particles'
+ * arrays; the caller adds the pass's constants and where its sums go. */
+static context context_of(const sph_particles *p, const sph_kernel_type *K,
+                          pass P) {
+  const context C = {.K = K,
+                     .pass = P,
+                     .boundary = p->boundary,
+                     .n = p->n,
+                     .width = p->width,
+                     .support = K->support,
+                     .x = p->xdata,
+                     .v = p->vdata,
+                     .u = p->u->data,
+                     .m = p->m->data,
+                     .h = p->h->data,
+                     .inv_h = p->inv_h->data,
+                     .P = p->P->data,
+                     .rho = p->rho->data,
+                     .c = p->c->data,
+                     .prho2 = p->prho2->data,
+                     .alphas = p->alpha};
+  return C;
+}
+
 int sph_forces(sph_particles *p, const sph_kernel_type *K,
                const sph_forces_params *par, int energy) {
   const int threads = sph_threads(p);
-  const double hmax = p->hmax;
-  const context C = {K,
-                     p->alpha != NULL ? PASS_SWITCHED : PASS_FIXED,
-                     p->boundary,
-                     p->n,
-                     energy,
-                     p->width,
-                     K->support,
-                     par->alpha,
-                     par->beta,
-                     par->alpha_u,
-                     p->xdata,
-                     p->vdata,
-                     p->u->data,
-                     p->m->data,
-                     p->h->data,
-                     p->inv_h->data,
-                     p->P->data,
-                     p->rho->data,
-                     p->c->data,
-                     p->prho2->data,
-                     p->alpha,
-                     NULL,
-                     p->dvdt->data,
-                     p->dhdt->data,
-                     p->dudt->data};
+  context C = context_of(p, K, p->alpha != NULL ? PASS_SWITCHED : PASS_FIXED);
+  C.energy = energy;
+  C.alpha = par->alpha;
+  C.beta = par->beta;
+  C.alpha_u = par->alpha_u;
+  C.acc = p->dvdt->data;
+  C.div = p->dhdt->data;
+  C.heat = p->dudt->data;
   visit_pairs(&C, threads);
-  visit_ends(&C, K->support * hmax, p->image_depth);
+  visit_ends(&C, K->support * p->hmax, p->image_depth);
   return finish(p, energy, threads);
 }
 
@@ -555,31 +557,10 @@ void sph_forces_cd10(sph_particles *p, const sph_kernel_type *K) {
   const size_t n = p->n;
   memset(p->target, 0, n * sizeof *p->target);
   memset(p->vsig, 0, n * sizeof *p->vsig);
-  const context C = {K,
-                     PASS_CD10,
-                     p->boundary,
-                     n,
-                     0,
-                     p->width,
-                     K->support,
-                     0.0,
-                     0.0,
-                     0.0,
-                     p->xdata,
-                     p->vdata,
-                     p->u->data,
-                     p->m->data,
-                     p->h->data,
-                     p->inv_h->data,
-                     p->P->data,
-                     p->rho->data,
-                     p->c->data,
-                     p->prho2->data,
-                     p->alpha,
-                     p->dvdt->data,
-                     p->target,
-                     NULL,
-                     p->vsig};
+  context C = context_of(p, K, PASS_CD10);
+  C.dv = p->dvdt->data;
+  C.acc = p->target;
+  C.heat = p->vsig;
   visit_pairs(&C, sph_threads(p));
   visit_ends(&C, K->support * p->hmax, p->image_depth);
 }

@@ -9,6 +9,16 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 BINARY = ROOT / "build" / "SPH"
 
+# Toro (2009) table 4.1: the five Riemann problems' (rho, v, P) left and
+# right and their output times (gamma 1.4; Toro puts the diaphragm at 0.5).
+TORO = {
+    1: ((1.0, 0.0, 1.0), (0.125, 0.0, 0.1), 0.25),
+    2: ((1.0, -2.0, 0.4), (1.0, 2.0, 0.4), 0.15),
+    3: ((1.0, 0.0, 1000.0), (1.0, 0.0, 0.01), 0.012),
+    4: ((1.0, 0.0, 0.01), (1.0, 0.0, 100.0), 0.035),
+    5: ((5.99924, 19.5975, 460.894), (5.99242, -6.19633, 46.0950), 0.035),
+}
+
 
 @pytest.fixture(scope="session")
 def binary():

@@ -21,16 +21,11 @@ from sphpy import exact
 from sphpy.errors import InvalidParameterError
 from sphpy.exact import colliding_streams, errors, interior, l1, l2, linf, riemann, sod, star_state, window
 
+from conftest import TORO
+
 G14 = 1.4
 
-# Toro Table 4.1: (left, right, output time); x0 = 0.5 in every test.
-TORO = {
-    1: ((1.0, 0.0, 1.0), (0.125, 0.0, 0.1), 0.25),
-    2: ((1.0, -2.0, 0.4), (1.0, 2.0, 0.4), 0.15),
-    3: ((1.0, 0.0, 1000.0), (1.0, 0.0, 0.01), 0.012),
-    4: ((1.0, 0.0, 0.01), (1.0, 0.0, 100.0), 0.035),
-    5: ((5.99924, 19.5975, 460.894), (5.99242, -6.19633, 46.0950), 0.035),
-}
+# Toro Table 4.1 (conftest.TORO); x0 = 0.5 in every test.
 X0 = 0.5
 
 # Toro Table 4.2/4.3 as printed: p*, u*, rho*_L, rho*_R (strings keep the digits).

@@ -25,15 +25,10 @@ import pytest
 from sphpy import exact, godunov
 from sphpy.errors import InvalidParameterError
 
+from conftest import TORO
+
 G = 1.4
-# physics.md 14.8 (Toro table 4.1), x0 = 0
-TORO = {
-    1: ((1.0, 0.0, 1.0), (0.125, 0.0, 0.1), 0.25),
-    2: ((1.0, -2.0, 0.4), (1.0, 2.0, 0.4), 0.15),
-    3: ((1.0, 0.0, 1000.0), (1.0, 0.0, 0.01), 0.012),
-    4: ((1.0, 0.0, 0.01), (1.0, 0.0, 100.0), 0.035),
-    5: ((5.99924, 19.5975, 460.894), (5.99242, -6.19633, 46.0950), 0.035),
-}
+# physics.md 14.8 (Toro table 4.1: conftest.TORO), x0 = 0 here
 CELLS = (100, 200, 400, 800)
 
 
