@@ -1,11 +1,14 @@
 /* sph_particles.c: allocation, the position sort (with the periodic box's
  * wrap) and the image count (see the header).
  */
+#define _DEFAULT_SOURCE /* madvise */
 #include "sph_particles.h"
 #include "sph_error.h"
 
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -41,6 +44,23 @@ static size_t stride_of(size_t n) {
   return (n + page - 1) / page * page + lines;
 }
 
+/* Ask for transparent huge pages (2 MB) under the block's whole 2 MB
+ * pages: from N ~ 1e6 on, a step streams gigabytes, and with 4 kB pages
+ * its time went to TLB misses (measured: rk2 118 -> 100 ns per particle
+ * per step at N = 1e6, leapfrog 67 -> 58; docs/physics.md 13.7).  Only a
+ * request: where the kernel does not grant it nothing changes. */
+static void advise_huge_pages(double *block, size_t count) {
+#ifdef MADV_HUGEPAGE
+  const uintptr_t huge = 2u << 20, begin = (uintptr_t)block,
+                  first = (begin + huge - 1) / huge * huge,
+                  end = (begin + count * sizeof *block) / huge * huge;
+  if (end > first) madvise((void *)first, end - first, MADV_HUGEPAGE);
+#else
+  (void)block;
+  (void)count;
+#endif
+}
+
 static size_t image_depths_of(size_t n) {
   return 2 * (n / SPH_IMAGE_BLOCK + 1);
 }
@@ -69,6 +89,8 @@ sph_particles *sph_particles_alloc(size_t n, double width,
     sph_error(err, GSL_ENOMEM, "cannot allocate particles (n = %zu)", n);
     return NULL;
   }
+  advise_huge_pages(p->store, N_ARRAYS * stride);
+  if (switched) advise_huge_pages(p->switch_store, N_SWITCH * stride);
   p->n = n;
   p->width = width;
   p->boundary = boundary->id;
