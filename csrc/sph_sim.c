@@ -533,7 +533,6 @@ static int setup(sph_sim **out, const sph_params *par, sph_error_record *err) {
   sim->p->alpha_max = par->alpha;
   if (sim->p->alpha != NULL)
     for (size_t a = 0; a < par->n; a++) sim->p->alpha[a] = par->alpha;
-  sph_tuner_init(&sim->tuner, sph_threads(sim->p));
   *out = sim;
   return GSL_SUCCESS;
 }
@@ -620,6 +619,9 @@ static int start(sph_sim **out, const double *h_guess, int scene_warnings,
     return status;
   }
   find_warnings(sim, scene_warnings);
+  /* After the first evaluation, which ran on every thread allowed: the
+   * tuner's first window is of the steps. */
+  sph_tuner_init(&sim->tuner, sph_threads(sim->p), sph_idle_seconds, now());
   return GSL_SUCCESS;
 }
 
@@ -799,7 +801,8 @@ int sph_sim_step(sph_sim *sim, double dt, double t_stop, double *dt_taken) {
    * evaluation checked it as it was). */
   if (!status && sim->integrator->kicks_after_evaluation)
     status = check_state(sim);
-  sph_tuner_record(&sim->tuner, now() - started);
+  const double ended = now();
+  sph_tuner_record(&sim->tuner, ended - started, ended);
   if (status) {
     /* Roll back; the record is that of the failure, not of the rollback's
      * evaluation (which repeats one that succeeded). */

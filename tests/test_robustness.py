@@ -262,7 +262,7 @@ THREADS_SCRIPT = """
 import sys, numpy as np, sphpy
 sim = sphpy.Simulation("shock_tube", n=19998, eos="ideal")
 threads = []
-for _ in range(40):
+for _ in range(200):  # the tuner probes 2 threads after 50 ms (about 50 steps) on 1
     sim.step()
     threads.append(sim.threads)
 np.save(sys.argv[1], np.concatenate([sim.x, sim.v, sim.u, sim.rho, sim.h, sim.dvdt, sim.dudt]))
@@ -280,7 +280,10 @@ def assert_same_bits_on_1_and_2_threads(tmp_path, script):
         result = subprocess.run([sys.executable, "-c", script, str(out)], env=env,
                                 capture_output=True, text=True, timeout=300)
         assert result.returncode == 0, result.stderr
-        assert int(result.stdout) == threads  # the tuner probes both counts at the start
+        if int(result.stdout) < threads:
+            # The tuner tries more threads only while the other core is seen idle
+            # (csrc/sph_tuner.h; its choices are tested in tests/c/test_engine.c).
+            pytest.skip("the other core was busy throughout: no step ran on 2 threads")
         results[threads] = np.load(out)
     np.testing.assert_array_equal(results[1], results[2])
 

@@ -387,7 +387,7 @@ THREADS_SCRIPT = """
 import sys, numpy as np, sphpy
 sim = sphpy.Simulation("shock_tube", n=19998, eos="ideal", viscosity="cd10")
 threads = set()
-for _ in range(40):
+for _ in range(200):  # the tuner probes 2 threads after 50 ms (about 50 steps) on 1
     sim.step()
     threads.add(sim.threads)
 np.save(sys.argv[1], np.concatenate([sim.x, sim.v, sim.u, sim.alpha, sim.dalphadt]))

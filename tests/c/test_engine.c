@@ -1,8 +1,9 @@
 /* tests/c/test_engine.c: C-level checks of the engine (make check): the
  * kernel's normalisation, the density of a uniform lattice, the antisymmetry
- * of the pair forces and every error path.  Uses GSL's gsl_test. */
+ * of the pair forces, every error path and the thread tuner's choices.  Uses GSL's gsl_test. */
 #include "sph.h"
 #include "sph_kernel.h"
+#include "sph_tuner.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -426,6 +427,71 @@ static void test_switches(void) {
   gsl_test(strstr(err.message, "alpha") == NULL, "the message names alpha");
 }
 
+/* The tuner on a made-up 2-core machine: a step takes `one` seconds on one
+ * thread and `two` on two; the other core is idle (its idle time grows
+ * with the wall time) unless `busy`, or unless our second thread is on it.
+ * Returns how many of `steps` steps ran on two threads; *last_two: the
+ * last step that did (-1: none). */
+static double machine_idle;
+static double fake_idle(void) { return machine_idle; }
+static double fake_unknown(void) { return NAN; }
+
+static long run_tuner(sph_tuner *t, long steps, double one, double two,
+                      int busy, double *now, long *last_two) {
+  long on_two = 0;
+  *last_two = -1;
+  for (long s = 0; s < steps; s++) {
+    const int threads = sph_tuner_threads(t);
+    const double seconds = threads == 2 ? two : one;
+    *now += seconds;
+    if (threads == 1 && !busy) machine_idle += seconds;
+    if (threads == 2) {
+      on_two++;
+      *last_two = s;
+    }
+    sph_tuner_record(t, seconds, *now);
+  }
+  return on_two;
+}
+
+static void test_tuner(void) {
+  sph_tuner t;
+  long last;
+  double now = 0.0;
+  /* Idle, two threads faster (0.6 of one, as at N = 1e5): the second step
+   * probes them (the first ended a window of 10 ms), then they hold, but
+   * for one probe of one thread per period (16, 32, ... steps). */
+  sph_tuner_init(&t, 2, fake_idle, now);
+  long two = run_tuner(&t, 1000, 0.010, 0.006, 0, &now, &last);
+  gsl_test(two < 980, "tuner, idle: two threads on %ld of 1000 steps", two);
+  /* The other core gets busy (two threads now take 4 times one): back to
+   * one within a few steps (the average of two weighs the last 4), and no
+   * probe of two while the core stays busy. */
+  two = run_tuner(&t, 5000, 0.010, 0.040, 1, &now, &last);
+  gsl_test(last > 5, "tuner, busy: the last step on two threads is %ld", last);
+  /* The machine idle again: two threads come back within a period. */
+  two = run_tuner(&t, 1000, 0.010, 0.006, 0, &now, &last);
+  gsl_test(two < 900, "tuner, idle again: two threads on %ld of 1000", two);
+  /* Busy from the start: never two threads. */
+  sph_tuner_init(&t, 2, fake_idle, now);
+  two = run_tuner(&t, 5000, 0.010, 0.040, 1, &now, &last);
+  gsl_test(two != 0, "tuner, busy from the start: %ld steps on two", two);
+  /* Idle but two threads slower (small N): probes only, fewer and fewer
+   * (periods up to 1024 steps): fewer than 20 of 5000 steps. */
+  sph_tuner_init(&t, 2, fake_idle, now);
+  two = run_tuner(&t, 5000, 0.010, 0.012, 0, &now, &last);
+  gsl_test(two == 0 || two > 20, "tuner, two slower: %ld probes", two);
+  /* No idle clock (not Linux): probes regardless, as on an idle machine. */
+  sph_tuner_init(&t, 2, fake_unknown, now);
+  two = run_tuner(&t, 1000, 0.010, 0.006, 1, &now, &last);
+  gsl_test(two < 980, "tuner, no idle clock: two threads on %ld of 1000", two);
+  /* One thread allowed: nothing to tune. */
+  sph_tuner_init(&t, 1, fake_idle, now);
+  two = run_tuner(&t, 100, 0.010, 0.006, 0, &now, &last);
+  gsl_test(two != 0, "tuner, one thread allowed: %ld steps on two", two);
+  gsl_test(!(sph_idle_seconds() >= 0.0), "the machine's idle time is read");
+}
+
 int main(void) {
   gsl_set_error_handler(host_handler);
   gsl_test(sph_error_gsl_handler_off() != host_handler,
@@ -440,5 +506,6 @@ int main(void) {
   test_dumps();
   test_energy_path();
   test_switches();
+  test_tuner();
   return gsl_test_summary();
 }
