@@ -18,7 +18,10 @@ typedef struct {
    * engine warns. */
   double cfl_stable;
   /* 1: the step updates (v, u) after its last evaluation, which checked
-   * the state before (leapfrog's last kick): the caller checks it again. */
+   * the state before (leapfrog's last kick).  It checks them as it updates
+   * them (finite, u >= 0 if `energy`; docs/physics.md 15.2) and returns
+   * GSL_EDOM, recording nothing, if any fails: the caller then finds the
+   * particle (sph_sim.c).  An evaluation never returns GSL_EDOM. */
   int kicks_after_evaluation;
   /* Advance (x, v, u) by dt from the derivatives held in p, which must be
    * those of the current state; the first pass over the particles saves

@@ -797,9 +797,12 @@ int sph_sim_step(sph_sim *sim, double dt, double t_stop, double *dt_taken) {
                                      sim);
   /* cd10's raise ends the step (docs/physics.md 7.4, 11.4). */
   if (!status && sim->viscosity == SPH_VISCOSITY_CD10) sph_switch_raise(p);
-  /* A last kick after the evaluation (leapfrog) can spoil the state (the
-   * evaluation checked it as it was). */
-  if (!status && sim->integrator->kicks_after_evaluation)
+  /* A last kick after the evaluation (leapfrog) can spoil the state the
+   * evaluation checked: the kick checks v and u and says so (GSL_EDOM),
+   * and check_state finds the particle; alpha, which the step and cd10's
+   * raise change after the kick, is checked here. */
+  if (sim->integrator->kicks_after_evaluation &&
+      (status == GSL_EDOM || (!status && p->alpha != NULL)))
     status = check_state(sim);
   const double ended = now();
   sph_tuner_record(&sim->tuner, ended - started, ended);

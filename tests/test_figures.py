@@ -162,7 +162,10 @@ def test_map_failures_raise_named_numerical_errors(quick):
                 sim.step(t_stop=c["until"])
 
 
-@pytest.mark.parametrize("integrator,cfl", [("euler", 2.0), ("rk2", 2.0), ("euler", 0.5)])
+# leapfrog at 2.0 fails in its last kick, after an evaluation that passed its checks (the
+# kick's own check, csrc/sph_integrate.c)
+@pytest.mark.parametrize("integrator,cfl", [("euler", 2.0), ("rk2", 2.0), ("euler", 0.5),
+                                            ("leapfrog", 2.0)])
 def test_binary_reports_a_map_failure(binary, tmp_path, integrator, cfl):
     """The binary exits 3 with a message naming the failure and keeps a finite last frame."""
     out = tmp_path / "fail.tsv"
