@@ -533,6 +533,7 @@ static int setup(sph_sim **out, const sph_params *par, sph_error_record *err) {
   sim->p->alpha_max = par->alpha;
   if (sim->p->alpha != NULL)
     for (size_t a = 0; a < par->n; a++) sim->p->alpha[a] = par->alpha;
+  sph_tuner_init(&sim->tuner, sph_threads(sim->p), sph_cpu_usage_now, now());
   *out = sim;
   return GSL_SUCCESS;
 }
@@ -619,9 +620,6 @@ static int start(sph_sim **out, const double *h_guess, int scene_warnings,
     return status;
   }
   find_warnings(sim, scene_warnings);
-  /* After the first evaluation, which ran on every thread allowed: the
-   * tuner's first window is of the steps. */
-  sph_tuner_init(&sim->tuner, sph_threads(sim->p), sph_idle_seconds, now());
   return GSL_SUCCESS;
 }
 

@@ -1,41 +1,53 @@
 /* sph_tuner.c: moving averages of the step time per thread count, the
  * lower one chosen, the other probed now and then, more threads only when
  * the machine has cores to spare (see the header). */
+#define _POSIX_C_SOURCE 200112L /* clock_gettime, sysconf */
 #include "sph_tuner.h"
 
-#include <math.h>
 #include <stdio.h>
+#include <time.h>
+#include <unistd.h>
 
 enum { PERIOD_MIN = 16, PERIOD_MAX = 1024 };
 
 /* The weight of the newest step in an average: about the last 4 steps. */
 #define WEIGHT 0.25
 
-/* The shortest window over which the cores' idle time is judged: five of
- * /proc/uptime's 10 ms units, so that an idle core shows at least 40 ms
- * of the 25 ms that half a core needs, and a busy one at most 10 (with
- * 20 ms an idle core read 10 ms now and then, measured). */
+/* The shortest window over which the others' use of the cores is judged:
+ * five of /proc/uptime's 10 ms units, so that its error is at most 0.2 of
+ * a core, well within the 0.5 between an idle core and the threshold and
+ * between the threshold and a busy core (with 20 ms an idle core read as
+ * half busy now and then, measured). */
 #define WINDOW 0.05
 
-/* Idle cores needed per extra thread: the second thread gets its core
- * about half the time at least (a busy loop on the other core leaves it
- * none: its idle time is then 0). */
-#define IDLE_PER_THREAD 0.5
+/* The share of a core each extra thread needs left free by the others
+ * (a busy loop on the other core leaves none). */
+#define FREE_PER_THREAD 0.5
 
-double sph_idle_seconds(void) {
+/* The second number of /proc/uptime, "seconds.centiseconds", is read as
+ * two integers: %lf would follow the host's locale (a decimal comma). */
+int sph_cpu_usage_now(sph_cpu_usage *now) {
   FILE *f = fopen("/proc/uptime", "r");
-  double up, idle;
-  const int read = f != NULL && fscanf(f, "%lf %lf", &up, &idle) == 2;
+  unsigned long seconds, centiseconds;
+  const int read =
+      f != NULL && fscanf(f, "%*s %lu.%2lu", &seconds, &centiseconds) == 2;
   if (f != NULL) fclose(f);
-  return read ? idle : NAN;
+  struct timespec cpu;
+  const long cores = sysconf(_SC_NPROCESSORS_ONLN);
+  if (!read || cores < 1 || clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu))
+    return 0;
+  now->idle = (double)seconds + 0.01 * (double)centiseconds;
+  now->own = (double)cpu.tv_sec + 1e-9 * (double)cpu.tv_nsec;
+  now->cores = (int)cores;
+  return 1;
 }
 
 static void start_window(sph_tuner *t, double now) {
   t->window_wall = now;
-  t->window_idle = t->idle != NULL ? t->idle() : NAN;
+  t->known = t->usage != NULL && t->usage(&t->window_usage);
 }
 
-void sph_tuner_init(sph_tuner *t, int max, sph_idle_clock idle, double now) {
+void sph_tuner_init(sph_tuner *t, int max, sph_usage_clock usage, double now) {
   t->max = max > 1 ? max : 1;
   /* One thread first; the first period ends after one step, so that more
    * are probed as soon as a window allows. */
@@ -44,7 +56,7 @@ void sph_tuner_init(sph_tuner *t, int max, sph_idle_clock idle, double now) {
   t->last_choice = 0;
   t->probing = 0;
   t->average[0] = t->average[1] = 0.0; /* 0: not yet measured */
-  t->idle = idle;
+  t->usage = usage;
   start_window(t, now);
 }
 
@@ -67,17 +79,21 @@ int sph_tuner_threads(const sph_tuner *t) {
 
 typedef enum { WAIT, SPARE, BUSY } cores;
 
-/* Whether the cores that more threads would use were idle over the window
- * that ends now; WAIT while it is shorter than WINDOW.  An unknown idle
- * clock counts as spare (probe as if nothing else ran). */
+/* Whether the others left the cores that more threads would use free over
+ * the window that ends now; WAIT while it is shorter than WINDOW.  An
+ * unknown usage counts as free. */
 static cores spare_cores(sph_tuner *t, double now) {
   const double span = now - t->window_wall;
   if (span < WINDOW) return WAIT;
-  const double idle_from = t->window_idle;
+  const int known = t->known;
+  const sph_cpu_usage from = t->window_usage;
   start_window(t, now);
-  const double idle = t->window_idle - idle_from;
-  if (isnan(idle)) return SPARE;
-  return idle >= IDLE_PER_THREAD * (t->max - 1) * span ? SPARE : BUSY;
+  if (!known || !t->known) return SPARE;
+  const sph_cpu_usage *to = &t->window_usage;
+  const double others = to->cores * span - (to->idle - from.idle) -
+                        (to->own - from.own),
+               free = to->cores - others / span;
+  return free >= 1.0 + FREE_PER_THREAD * (t->max - 1) ? SPARE : BUSY;
 }
 
 /* A period ends: the choice, and the next period's length. */
@@ -92,14 +108,17 @@ static void end_period(sph_tuner *t, double now) {
   }
   t->last_choice = choice;
   t->step = 0;
-  start_window(t, now); /* a probe on the other cores is not their load */
+  start_window(t, now); /* a window spans one period at most */
 }
 
 void sph_tuner_record(sph_tuner *t, double seconds, double now) {
   if (t->max == 1) return;
+  /* A probe's count was last timed a period or more ago: its average
+   * starts again from the probe. */
   double *average = &t->average[side(t)];
-  *average = *average == 0.0 ? seconds
-                             : (1.0 - WEIGHT) * *average + WEIGHT * seconds;
+  *average = *average == 0.0 || t->probing
+                 ? seconds
+                 : (1.0 - WEIGHT) * *average + WEIGHT * seconds;
   if (t->probing) {
     t->probing = 0;
     end_period(t, now);

@@ -8,30 +8,40 @@
  * engine times its steps.  It keeps a moving average of the step time with
  * one thread and with all it may use, each updated whenever that count is
  * used, and runs each step with the count whose average is lower.  Every
- * `period` steps it spends one step (a probe) on the other count to
- * refresh its average; a period that ends with the same choice makes the
+ * `period` steps it spends one step (a probe) on the other count, whose
+ * average then starts again from that step; a period that ends with the same choice makes the
  * next one twice as long (from PERIOD_MIN up to PERIOD_MAX), so the losing
  * count costs less and less while nothing changes, and a choice gone wrong
  * (the machine got busy) shows in its own average within a few steps.
  *
- * A probe of more threads is taken only when the machine's other cores
- * were seen idle (at least half of the cores the extra threads need, over
- * a window of at least WINDOW seconds of wall time): one probe with the
- * other core busy costs 3 steps' worth, so probing blind made two threads
- * allowed 6-20% slower than one there.  The first run starts on one thread
- * and probes as soon as a window shows the cores free.  Results do not
- * depend on the thread count (bit for bit), so switching changes nothing
- * but speed.
+ * A probe of more threads is taken only when the cores that they need were
+ * seen free: over a window of at least WINDOW seconds of wall time, the
+ * machine's core-seconds less its idle time less this process's CPU time
+ * is what other processes ran, and they must leave at least half a core
+ * per extra thread (one probe with the other core busy costs 3 steps'
+ * worth, so probing blind made two threads allowed 6-20% slower than one
+ * there).  A run starts on one thread and probes as soon as a window,
+ * which may include the first evaluation, shows the cores free.  Results
+ * do not depend on the thread count (bit for bit), so switching changes
+ * nothing but speed.
  */
 #ifndef SPH_TUNER_H
 #define SPH_TUNER_H
 
-/* The machine's idle time so far, summed over its cores, in seconds (NaN
- * if unknown: the tuner then probes regardless). */
-typedef double (*sph_idle_clock)(void);
+/* What the machine's cores did so far, in core-seconds: their idle time
+ * and this process's CPU time; and how many there are. */
+typedef struct {
+  double idle, own;
+  int cores;
+} sph_cpu_usage;
 
-/* Linux's, from /proc/uptime (10 ms resolution). */
-double sph_idle_seconds(void);
+/* Fills *now; 0 if the usage is unknown (the tuner then probes as if the
+ * machine ran nothing else). */
+typedef int (*sph_usage_clock)(sph_cpu_usage *now);
+
+/* Linux's: /proc/uptime (idle, 10 ms units), the process CPU clock, the
+ * online cores. */
+int sph_cpu_usage_now(sph_cpu_usage *now);
 
 typedef struct {
   int max;           /* threads allowed (1: nothing to tune) */
@@ -39,14 +49,16 @@ typedef struct {
   int last_choice;   /* the better count at the end of the last period */
   int probing;       /* this step is a probe of the other count */
   double average[2]; /* moving averages of the step time: 1, max threads */
-  sph_idle_clock idle;
-  double window_wall, window_idle; /* wall and idle time at the window's start */
+  sph_usage_clock usage;
+  int known;                   /* the usage at the window's start is known */
+  double window_wall;          /* wall time at the window's start */
+  sph_cpu_usage window_usage;  /* and the usage */
 } sph_tuner;
 
-/* A tuner for up to `max` threads, with the machine's idle clock `idle`
- * (sph_idle_seconds; another for tests), its window starting at wall
+/* A tuner for up to `max` threads, with the machine's usage clock `usage`
+ * (sph_cpu_usage_now; another for tests), its window starting at wall
  * time `now` (seconds, any origin). */
-void sph_tuner_init(sph_tuner *t, int max, sph_idle_clock idle, double now);
+void sph_tuner_init(sph_tuner *t, int max, sph_usage_clock usage, double now);
 
 /* Threads for the next step. */
 int sph_tuner_threads(const sph_tuner *t);

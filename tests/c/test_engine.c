@@ -428,13 +428,18 @@ static void test_switches(void) {
 }
 
 /* The tuner on a made-up 2-core machine: a step takes `one` seconds on one
- * thread and `two` on two; the other core is idle (its idle time grows
- * with the wall time) unless `busy`, or unless our second thread is on it.
- * Returns how many of `steps` steps ran on two threads; *last_two: the
- * last step that did (-1: none). */
-static double machine_idle;
-static double fake_idle(void) { return machine_idle; }
-static double fake_unknown(void) { return NAN; }
+ * thread and `two` on two; the other core is idle unless `busy` (a busy
+ * loop) or our second thread runs on it.  Returns how many of `steps`
+ * steps ran on two threads; *last_two: the last step that did (-1: none). */
+static sph_cpu_usage machine = {0.0, 0.0, 2};
+static int fake_usage(sph_cpu_usage *now) {
+  *now = machine;
+  return 1;
+}
+static int fake_unknown(sph_cpu_usage *now) {
+  (void)now;
+  return 0;
+}
 
 static long run_tuner(sph_tuner *t, long steps, double one, double two,
                       int busy, double *now, long *last_two) {
@@ -444,7 +449,10 @@ static long run_tuner(sph_tuner *t, long steps, double one, double two,
     const int threads = sph_tuner_threads(t);
     const double seconds = threads == 2 ? two : one;
     *now += seconds;
-    if (threads == 1 && !busy) machine_idle += seconds;
+    /* Two threads with the busy loop share two cores three ways. */
+    machine.own += threads == 1 ? seconds : busy ? 4.0 / 3.0 * seconds
+                                                  : 2.0 * seconds;
+    if (threads == 1 && !busy) machine.idle += seconds;
     if (threads == 2) {
       on_two++;
       *last_two = s;
@@ -458,38 +466,47 @@ static void test_tuner(void) {
   sph_tuner t;
   long last;
   double now = 0.0;
-  /* Idle, two threads faster (0.6 of one, as at N = 1e5): the second step
-   * probes them (the first ended a window of 10 ms), then they hold, but
-   * for one probe of one thread per period (16, 32, ... steps). */
-  sph_tuner_init(&t, 2, fake_idle, now);
+  /* Idle, two threads faster (0.6 of one, as at N = 1e5): probed once a
+   * window of 50 ms has passed, one that starts with a first evaluation on
+   * both threads (as in sph_sim.c: it is this process's CPU time, not the
+   * others'), then they hold, but for one probe of one thread per period
+   * (16, 32, ... steps). */
+  machine.own += 2 * 0.030;
+  now += 0.030;
+  sph_tuner_init(&t, 2, fake_usage, now);
   long two = run_tuner(&t, 1000, 0.010, 0.006, 0, &now, &last);
   gsl_test(two < 980, "tuner, idle: two threads on %ld of 1000 steps", two);
   /* The other core gets busy (two threads now take 4 times one): back to
    * one within a few steps (the average of two weighs the last 4), and no
    * probe of two while the core stays busy. */
   two = run_tuner(&t, 5000, 0.010, 0.040, 1, &now, &last);
-  gsl_test(last > 5, "tuner, busy: the last step on two threads is %ld", last);
+  gsl_test(two > 2 || last > 50,
+           "tuner, busy: %ld steps on two threads, the last %ld", two, last);
   /* The machine idle again: two threads come back within a period. */
   two = run_tuner(&t, 1000, 0.010, 0.006, 0, &now, &last);
   gsl_test(two < 900, "tuner, idle again: two threads on %ld of 1000", two);
   /* Busy from the start: never two threads. */
-  sph_tuner_init(&t, 2, fake_idle, now);
+  sph_tuner_init(&t, 2, fake_usage, now);
   two = run_tuner(&t, 5000, 0.010, 0.040, 1, &now, &last);
   gsl_test(two != 0, "tuner, busy from the start: %ld steps on two", two);
   /* Idle but two threads slower (small N): probes only, fewer and fewer
    * (periods up to 1024 steps): fewer than 20 of 5000 steps. */
-  sph_tuner_init(&t, 2, fake_idle, now);
+  sph_tuner_init(&t, 2, fake_usage, now);
   two = run_tuner(&t, 5000, 0.010, 0.012, 0, &now, &last);
   gsl_test(two == 0 || two > 20, "tuner, two slower: %ld probes", two);
-  /* No idle clock (not Linux): probes regardless, as on an idle machine. */
+  /* No usage clock (not Linux): probes regardless, as on an idle machine. */
   sph_tuner_init(&t, 2, fake_unknown, now);
   two = run_tuner(&t, 1000, 0.010, 0.006, 1, &now, &last);
   gsl_test(two < 980, "tuner, no idle clock: two threads on %ld of 1000", two);
   /* One thread allowed: nothing to tune. */
-  sph_tuner_init(&t, 1, fake_idle, now);
+  sph_tuner_init(&t, 1, fake_usage, now);
   two = run_tuner(&t, 100, 0.010, 0.006, 0, &now, &last);
   gsl_test(two != 0, "tuner, one thread allowed: %ld steps on two", two);
-  gsl_test(!(sph_idle_seconds() >= 0.0), "the machine's idle time is read");
+  sph_cpu_usage usage = {-1.0, -1.0, 0};
+  const int read = sph_cpu_usage_now(&usage);
+  gsl_test(!read || !(usage.idle >= 0.0 && usage.own > 0.0 && usage.cores >= 1),
+           "the machine's usage is read (idle %g s, own %g s, %d cores)",
+           usage.idle, usage.own, usage.cores);
 }
 
 int main(void) {
