@@ -134,8 +134,9 @@ static double kick_range(sph_particles *p, double dt, int energy,
   for (size_t a = begin; a < end; a++) {
     v[a] = 0.5 * (v0[a] + v[a]) + half * dv[a];
     if (energy) u[a] = 0.5 * (u0[a] + u[a]) + half * du[a];
-    bad += fabs(v[a]) <= DBL_MAX && (!energy || (u[a] >= 0.0 && u[a] <= DBL_MAX))
-               ? 0.0 : 1.0;
+    const int within = fabs(v[a]) <= DBL_MAX &&
+                       (!energy || (u[a] >= 0.0 && u[a] <= DBL_MAX));
+    bad += within ? 0.0 : 1.0;
   }
   return bad;
 }

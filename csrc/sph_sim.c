@@ -800,8 +800,14 @@ int sph_sim_step(sph_sim *sim, double dt, double t_stop, double *dt_taken) {
    * and check_state finds the particle; alpha, which the step and cd10's
    * raise change after the kick, is checked here. */
   if (sim->integrator->kicks_after_evaluation &&
-      (status == GSL_EDOM || (!status && p->alpha != NULL)))
+      (status == GSL_EDOM || (!status && p->alpha != NULL))) {
+    const int kicked_out = status == GSL_EDOM;
     status = check_state(sim);
+    if (kicked_out && !status) /* the two checks' bounds are the same */
+      status = sph_error(err, GSL_ESANITY,
+                         "the last kick left a bad v or u that the state "
+                         "check did not find");
+  }
   const double ended = now();
   sph_tuner_record(&sim->tuner, ended - started, ended);
   if (status) {

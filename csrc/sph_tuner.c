@@ -1,7 +1,7 @@
 /* sph_tuner.c: moving averages of the step time per thread count, the
  * lower one chosen, the other probed now and then, more threads only when
  * the machine has cores to spare (see the header). */
-#define _POSIX_C_SOURCE 200112L /* clock_gettime, sysconf */
+#define _DEFAULT_SOURCE /* clock_gettime, sysconf's _SC_NPROCESSORS_ONLN */
 #include "sph_tuner.h"
 
 #include <stdio.h>
@@ -27,24 +27,29 @@ enum { PERIOD_MIN = 16, PERIOD_MAX = 1024 };
 /* The second number of /proc/uptime, "seconds.centiseconds", is read as
  * two integers: %lf would follow the host's locale (a decimal comma). */
 int sph_cpu_usage_now(sph_cpu_usage *now) {
+#if defined(__linux__) && defined(_SC_NPROCESSORS_ONLN)
   FILE *f = fopen("/proc/uptime", "r");
   unsigned long seconds, centiseconds;
-  const int read =
+  const int parsed =
       f != NULL && fscanf(f, "%*s %lu.%2lu", &seconds, &centiseconds) == 2;
   if (f != NULL) fclose(f);
   struct timespec cpu;
   const long cores = sysconf(_SC_NPROCESSORS_ONLN);
-  if (!read || cores < 1 || clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu))
+  if (!parsed || cores < 1 || clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu))
     return 0;
   now->idle = (double)seconds + 0.01 * (double)centiseconds;
   now->own = (double)cpu.tv_sec + 1e-9 * (double)cpu.tv_nsec;
   now->cores = (int)cores;
   return 1;
+#else
+  (void)now;
+  return 0;
+#endif
 }
 
 static void start_window(sph_tuner *t, double now) {
   t->window_wall = now;
-  t->known = t->usage != NULL && t->usage(&t->window_usage);
+  t->known = t->max > 1 && t->usage != NULL && t->usage(&t->window_usage);
 }
 
 void sph_tuner_init(sph_tuner *t, int max, sph_usage_clock usage, double now) {
@@ -81,7 +86,7 @@ typedef enum { WAIT, SPARE, BUSY } cores;
 
 /* Whether the others left the cores that more threads would use free over
  * the window that ends now; WAIT while it is shorter than WINDOW.  An
- * unknown usage counts as free. */
+ * unknown usage counts as free.  Threads beyond the cores can use none. */
 static cores spare_cores(sph_tuner *t, double now) {
   const double span = now - t->window_wall;
   if (span < WINDOW) return WAIT;
@@ -92,8 +97,9 @@ static cores spare_cores(sph_tuner *t, double now) {
   const sph_cpu_usage *to = &t->window_usage;
   const double others = to->cores * span - (to->idle - from.idle) -
                         (to->own - from.own),
-               free = to->cores - others / span;
-  return free >= 1.0 + FREE_PER_THREAD * (t->max - 1) ? SPARE : BUSY;
+               left_free = to->cores - others / span;
+  const int extra = (t->max < to->cores ? t->max : to->cores) - 1;
+  return left_free >= 1.0 + FREE_PER_THREAD * extra ? SPARE : BUSY;
 }
 
 /* A period ends: the choice, and the next period's length. */
@@ -111,8 +117,13 @@ static void end_period(sph_tuner *t, double now) {
   start_window(t, now); /* a window spans one period at most */
 }
 
+/* A window older than this starts again, so that a judgement sees the
+ * last 50-200 ms, not a long stretch in which the load may have changed. */
+#define WINDOW_MAX (4 * WINDOW)
+
 void sph_tuner_record(sph_tuner *t, double seconds, double now) {
   if (t->max == 1) return;
+  if (now - t->window_wall > WINDOW_MAX) start_window(t, now);
   /* A probe's count was last timed a period or more ago: its average
    * starts again from the probe. */
   double *average = &t->average[side(t)];

@@ -4,23 +4,23 @@
  * runs: on an idle 2-core machine two threads take a Sod step at N = 1e5 in
  * 0.6 of the time of one, but with the other core busy a step on two
  * takes about 4 times one on one (each barrier waits for a thread that the
- * scheduler has put aside; measured, docs/physics.md section 13.6).  So the
+ * scheduler has put aside; measured, docs/physics.md 13.6).  So the
  * engine times its steps.  It keeps a moving average of the step time with
  * one thread and with all it may use, each updated whenever that count is
  * used, and runs each step with the count whose average is lower.  Every
  * `period` steps it spends one step (a probe) on the other count, whose
- * average then starts again from that step; a period that ends with the same choice makes the
- * next one twice as long (from PERIOD_MIN up to PERIOD_MAX), so the losing
+ * average then starts again from that step; a period that ends with the
+ * same choice makes the next one twice as long (from PERIOD_MIN up to PERIOD_MAX), so the losing
  * count costs less and less while nothing changes, and a choice gone wrong
  * (the machine got busy) shows in its own average within a few steps.
  *
  * A probe of more threads is taken only when the cores that they need were
- * seen free: over a window of at least WINDOW seconds of wall time, the
- * machine's core-seconds less its idle time less this process's CPU time
- * is what other processes ran, and they must leave at least half a core
- * per extra thread (one probe with the other core busy costs 3 steps'
- * worth, so probing blind made two threads allowed 6-20% slower than one
- * there).  A run starts on one thread and probes as soon as a window,
+ * seen free: over the last 50-200 ms of wall time, the machine's
+ * core-seconds less its idle time less this process's CPU time is what
+ * other processes ran, and they must leave at least half a core per extra
+ * thread (one probe with the other core busy costs 3 steps' worth, so
+ * probing blind made two threads allowed up to a quarter slower than one
+ * there, measured).  A run starts on one thread and probes as soon as a window,
  * which may include the first evaluation, shows the cores free.  Results
  * do not depend on the thread count (bit for bit), so switching changes
  * nothing but speed.

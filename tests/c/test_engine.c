@@ -428,9 +428,12 @@ static void test_switches(void) {
 }
 
 /* The tuner on a made-up 2-core machine: a step takes `one` seconds on one
- * thread and `two` on two; the other core is idle unless `busy` (a busy
+ * thread and `two` on more; the other core is idle unless `busy` (a busy
  * loop) or our second thread runs on it.  Returns how many of `steps`
- * steps ran on two threads; *last_two: the last step that did (-1: none). */
+ * steps ran on more than one thread; *last_two: the last step that did
+ * (-1: none).  The bounds below count the steps the schedule puts on one
+ * thread: waiting for a window of 50 ms, and one probe of one thread per
+ * period of 16, 32, ... 1024 steps (6 of them in 1000 steps). */
 static sph_cpu_usage machine = {0.0, 0.0, 2};
 static int fake_usage(sph_cpu_usage *now) {
   *now = machine;
@@ -447,13 +450,13 @@ static long run_tuner(sph_tuner *t, long steps, double one, double two,
   *last_two = -1;
   for (long s = 0; s < steps; s++) {
     const int threads = sph_tuner_threads(t);
-    const double seconds = threads == 2 ? two : one;
+    const double seconds = threads > 1 ? two : one;
     *now += seconds;
-    /* Two threads with the busy loop share two cores three ways. */
+    /* Two threads (or more) with the busy loop share two cores three ways. */
     machine.own += threads == 1 ? seconds : busy ? 4.0 / 3.0 * seconds
                                                   : 2.0 * seconds;
     if (threads == 1 && !busy) machine.idle += seconds;
-    if (threads == 2) {
+    if (threads > 1) {
       on_two++;
       *last_two = s;
     }
@@ -471,40 +474,58 @@ static void test_tuner(void) {
    * both threads (as in sph_sim.c: it is this process's CPU time, not the
    * others'), then they hold, but for one probe of one thread per period
    * (16, 32, ... steps). */
+
+  sph_tuner_init(&t, 2, fake_usage, now);
   machine.own += 2 * 0.030;
   now += 0.030;
-  sph_tuner_init(&t, 2, fake_usage, now);
   long two = run_tuner(&t, 1000, 0.010, 0.006, 0, &now, &last);
-  gsl_test(two < 980, "tuner, idle: two threads on %ld of 1000 steps", two);
+  /* Three steps at most before the window (30 ms of evaluation, 10 ms
+   * steps), the probes. */
+  gsl_test(two < 1000 - 3 - 6, "tuner, idle: two threads on %ld of 1000 steps",
+           two);
   /* The other core gets busy (two threads now take 4 times one): back to
    * one within a few steps (the average of two weighs the last 4), and no
    * probe of two while the core stays busy. */
   two = run_tuner(&t, 5000, 0.010, 0.040, 1, &now, &last);
-  gsl_test(two > 2 || last > 50,
+  gsl_test(two != 1 || last != 0,
            "tuner, busy: %ld steps on two threads, the last %ld", two, last);
   /* The machine idle again: two threads come back within a period. */
   two = run_tuner(&t, 1000, 0.010, 0.006, 0, &now, &last);
-  gsl_test(two < 900, "tuner, idle again: two threads on %ld of 1000", two);
+  /* Two looks at the cores 16 steps apart at most (the first window may
+   * still hold busy steps), then the probes. */
+  gsl_test(two < 1000 - 2 * 16 - 6,
+           "tuner, idle again: two threads on %ld of 1000", two);
   /* Busy from the start: never two threads. */
   sph_tuner_init(&t, 2, fake_usage, now);
   two = run_tuner(&t, 5000, 0.010, 0.040, 1, &now, &last);
   gsl_test(two != 0, "tuner, busy from the start: %ld steps on two", two);
-  /* Idle but two threads slower (small N): probes only, fewer and fewer
-   * (periods up to 1024 steps): fewer than 20 of 5000 steps. */
+  /* Idle but two threads slower (small N): probes only, the first and one
+   * per period of 16, 32, ... 1024 steps: 10 in 5000 steps. */
   sph_tuner_init(&t, 2, fake_usage, now);
   two = run_tuner(&t, 5000, 0.010, 0.012, 0, &now, &last);
-  gsl_test(two == 0 || two > 20, "tuner, two slower: %ld probes", two);
+  gsl_test(two == 0 || two > 10, "tuner, two slower: %ld probes", two);
   /* No usage clock (not Linux): probes regardless, as on an idle machine. */
   sph_tuner_init(&t, 2, fake_unknown, now);
   two = run_tuner(&t, 1000, 0.010, 0.006, 1, &now, &last);
-  gsl_test(two < 980, "tuner, no idle clock: two threads on %ld of 1000", two);
+  /* Five 10 ms steps of window (as if idle), the probes. */
+  gsl_test(two < 1000 - 5 - 6,
+           "tuner, no usage clock: two threads on %ld of 1000", two);
+  /* Four threads allowed on two cores: they need only the one other core
+   * free, as two do. */
+  sph_tuner_init(&t, 4, fake_usage, now);
+  two = run_tuner(&t, 1000, 0.010, 0.006, 0, &now, &last);
+  gsl_test(two < 1000 - 5 - 6, "tuner, 4 threads on 2 cores: on %ld of 1000",
+           two);
   /* One thread allowed: nothing to tune. */
   sph_tuner_init(&t, 1, fake_usage, now);
   two = run_tuner(&t, 100, 0.010, 0.006, 0, &now, &last);
   gsl_test(two != 0, "tuner, one thread allowed: %ld steps on two", two);
   sph_cpu_usage usage = {-1.0, -1.0, 0};
   const int read = sph_cpu_usage_now(&usage);
-  gsl_test(!read || !(usage.idle >= 0.0 && usage.own > 0.0 && usage.cores >= 1),
+#ifdef __linux__
+  gsl_test(!read, "the machine's usage is read on Linux");
+#endif
+  gsl_test(read && !(usage.idle >= 0.0 && usage.own > 0.0 && usage.cores >= 1),
            "the machine's usage is read (idle %g s, own %g s, %d cores)",
            usage.idle, usage.own, usage.cores);
 }
