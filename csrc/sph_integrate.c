@@ -103,8 +103,8 @@ static int rk2_step(sph_particles *p, double dt, int energy,
 
 /* leapfrog's drift to x_{n+1} with the predicted v, u (docs/physics.md
  * section 11.3): v* = v + dt/2 a, x += dt v*, v = v* + dt/2 a, likewise u. */
-static void drift_range(sph_particles *p, double dt, int energy, size_t begin,
-                        size_t end) {
+static double drift_range(sph_particles *p, double dt, int energy,
+                          size_t begin, size_t end) {
   double *x = p->xdata, *v = p->vdata, *u = p->u->data, *h = p->h->data;
   const double *dv = p->dvdt->data, *du = p->dudt->data, *dh = p->dhdt->data;
   const double half = 0.5 * dt;
@@ -116,6 +116,7 @@ static void drift_range(sph_particles *p, double dt, int energy, size_t begin,
     if (energy) u[a] = (u[a] + half * du[a]) + half * du[a];
     h[a] = predict_h(h[a], dt, dh[a]);
   }
+  return 0.0; /* nothing to count (over_ranges) */
 }
 
 /* The last kick: v = v* + dt/2 a_{n+1} with v* = (v_n + v_pred) / 2 (the
@@ -141,37 +142,27 @@ static double kick_range(sph_particles *p, double dt, int energy,
   return bad;
 }
 
-/* Whether every v and u is within bounds after the kick. */
-static int kick(sph_particles *p, double dt, int energy) {
-  const size_t n = p->n;
-  const int threads = sph_threads(p);
-  double bad = 0.0;
-  if (threads == 1) {
-    bad = kick_range(p, dt, energy, 0, n);
-  } else {
-    SPH_PRAGMA(omp parallel for schedule(static) num_threads(threads) \
-               reduction(+ : bad))
-    for (size_t k = 0; k < sph_ranges(n); k++)
-      bad += kick_range(p, dt, energy, k * SPH_RANGE, sph_range_end(k, n));
-  }
-  return bad == 0.0;
-}
+/* A pass over the particles by ranges (in parallel on more than one
+ * thread); returns the sum of what the ranges count. */
+typedef double (*range_fn)(sph_particles *p, double dt, int energy,
+                           size_t begin, size_t end);
 
-static void drift(sph_particles *p, double dt, int energy) {
+static double over_ranges(sph_particles *p, range_fn f, double dt,
+                          int energy) {
   const size_t n = p->n;
   const int threads = sph_threads(p);
-  if (threads == 1) {
-    drift_range(p, dt, energy, 0, n);
-    return;
-  }
-  SPH_PRAGMA(omp parallel for schedule(static) num_threads(threads))
+  if (threads == 1) return f(p, dt, energy, 0, n);
+  double count = 0.0;
+  SPH_PRAGMA(omp parallel for schedule(static) num_threads(threads) \
+             reduction(+ : count))
   for (size_t k = 0; k < sph_ranges(n); k++)
-    drift_range(p, dt, energy, k * SPH_RANGE, sph_range_end(k, n));
+    count += f(p, dt, energy, k * SPH_RANGE, sph_range_end(k, n));
+  return count;
 }
 
 static int leapfrog_step(sph_particles *p, double dt, int energy,
                          sph_evaluate_fn eval, void *context) {
-  drift(p, dt, energy);
+  over_ranges(p, drift_range, dt, energy);
   /* alpha* and the predicted alpha; alpha* has an array of its own, since
    * the clamp keeps it from being the midpoint of the other two. */
   if (p->alpha != NULL) {
@@ -182,7 +173,7 @@ static int leapfrog_step(sph_particles *p, double dt, int energy,
   if (status) return status;
   /* The sort inside eval moved (x0, v0, u0, h0, alpha_half) with their
    * particles. */
-  const int within = kick(p, dt, energy);
+  const int within = over_ranges(p, kick_range, dt, energy) == 0.0;
   if (p->alpha != NULL)
     sph_switch_advance(p, p->alpha_half, 0.5 * dt, p->alpha);
   return within ? GSL_SUCCESS : GSL_EDOM;

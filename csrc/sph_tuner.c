@@ -20,6 +20,10 @@ enum { PERIOD_MIN = 16, PERIOD_MAX = 1024 };
  * half busy now and then, measured). */
 #define WINDOW 0.05
 
+/* A window older than this starts again, so that a judgement sees the
+ * last 50-200 ms, not a long stretch in which the load may have changed. */
+#define WINDOW_MAX (4 * WINDOW)
+
 /* The share of a core each extra thread needs left free by the others
  * (a busy loop on the other core leaves none). */
 #define FREE_PER_THREAD 0.5
@@ -103,7 +107,7 @@ static cores spare_cores(sph_tuner *t, double now) {
 }
 
 /* A period ends: the choice, and the next period's length. */
-static void end_period(sph_tuner *t, double now) {
+static void end_period(sph_tuner *t) {
   const int choice = better(t);
   if (choice != t->last_choice) {
     t->period = PERIOD_MIN;
@@ -114,12 +118,7 @@ static void end_period(sph_tuner *t, double now) {
   }
   t->last_choice = choice;
   t->step = 0;
-  start_window(t, now); /* a window spans one period at most */
 }
-
-/* A window older than this starts again, so that a judgement sees the
- * last 50-200 ms, not a long stretch in which the load may have changed. */
-#define WINDOW_MAX (4 * WINDOW)
 
 void sph_tuner_record(sph_tuner *t, double seconds, double now) {
   if (t->max == 1) return;
@@ -132,7 +131,7 @@ void sph_tuner_record(sph_tuner *t, double seconds, double now) {
                  : (1.0 - WEIGHT) * *average + WEIGHT * seconds;
   if (t->probing) {
     t->probing = 0;
-    end_period(t, now);
+    end_period(t);
     return;
   }
   if (++t->step < t->period) return;
