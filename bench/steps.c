@@ -1,9 +1,10 @@
 /* bench/steps.c: the step loop alone, for profilers (perf, callgrind) and
  * bench/run.py: the Sod shock tube (ideal gas, gamma 1.4, eta 1.2, variable
  * h), 3 untimed steps, then STEPS timed ones; prints one JSON line with the
- * CPU and wall nanoseconds per particle per step, the steps' simulated
- * time, the bytes per particle the library allocates (sph_sim_memory) and
- * the process's peak resident memory per particle.
+ * CPU and wall nanoseconds per particle per step, the kernel sums per h
+ * solve in the timed steps (the set-up's solve from scratch left out), the
+ * steps' simulated time, the bytes per particle the library allocates
+ * (sph_sim_memory) and the process's peak resident memory per particle.
  *
  *   build/bench_steps N INTEGRATOR KERNEL STEPS
  */
@@ -46,6 +47,8 @@ int main(int argc, char **argv) {
   double dt;
   for (int k = 0; k < 3; k++)
     if (sph_sim_step(sim, 0.0, INFINITY, &dt)) goto failed;
+  unsigned long sums0, solves0, sums, solves;
+  sph_sim_h_counts(sim, &sums0, &solves0);
   const double t0 = sph_sim_t(sim), cpu0 = seconds(CLOCK_PROCESS_CPUTIME_ID),
                wall0 = seconds(CLOCK_MONOTONIC);
   for (long k = 0; k < steps; k++)
@@ -53,7 +56,6 @@ int main(int argc, char **argv) {
   const double cpu = seconds(CLOCK_PROCESS_CPUTIME_ID) - cpu0,
                wall = seconds(CLOCK_MONOTONIC) - wall0,
                per = 1e9 / ((double)steps * (double)par.n);
-  unsigned long sums, solves;
   sph_sim_h_counts(sim, &sums, &solves);
   struct rusage usage;
   getrusage(RUSAGE_SELF, &usage);
@@ -64,7 +66,8 @@ int main(int argc, char **argv) {
          "\"simulated\": %.6g, \"engine_bytes\": %.4g, "
          "\"peak_rss_bytes\": %.4g}\n",
          par.n, par.integrator, par.kernel, sph_sim_threads(sim), steps,
-         cpu * per, wall * per, (double)sums / (double)solves,
+         cpu * per, wall * per,
+         (double)(sums - sums0) / (double)(solves - solves0),
          sph_sim_t(sim) - t0, sph_sim_memory(&par) / n,
          (double)usage.ru_maxrss * 1024.0 / n);
   sph_sim_free(sim);
