@@ -116,7 +116,7 @@ test: .venv/.bootstrapped
 	$(PYTHON) -m pytest -q
 
 # Speed and memory of the engine (bench/results/).
-bench:
+bench: .venv/.bootstrapped
 	$(PYTHON) bench/run.py
 
 # Every figure of the report, the work-precision chart and the stability maps.

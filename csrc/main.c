@@ -36,7 +36,8 @@ static void print_usage(void) {
   char k[256], m[128], i[512], e[128], r[64], v[64];
   printf(
       "usage: SPH -f FILE [options]\n"
-      "  -f FILE   output file (required); energy log beside it as FILE.ev\n"
+      "  -f FILE   output file (required); energy log beside it, the extension\n"
+      "            replaced by .ev\n"
       "  -N N      number of particles (200)\n"
       "  -s H      fixed smoothing length (default: variable, h = eta m/rho)\n"
       "  -h DT     fixed timestep (default: adaptive)\n"

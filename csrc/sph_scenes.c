@@ -1,7 +1,8 @@
 /* sph_scenes.c: the scenes on one lattice or one mass profile, in the box
  * [-L/2, L/2] with equal masses and densities normalised to 1, and the
  * table of every scene (the Riemann scenes are in sph_scenes_riemann.c).
- *   uniform: x_i = (i + 1/2) L/N - L/2, rho = 1, v = 0, P = 1.
+ *   uniform: x_i = (i + 1/2) L/N - L/2, rho = 1, v = 0, P = 1 (ideal gas;
+ *   c_s^2 for the isothermal one).
  *   colliding_streams: the uniform lattice with v = +v0 for x < 0, -v0 for
  *     x > 0 and 0 at x = 0; v0 the sound speed (cs, or sqrt(gamma) at P = 1).
  *   noh (Noh 1987, J. Comput. Phys. 72, 78, planar): the same streams of

@@ -252,7 +252,7 @@ class Simulation:
         the header's parameters (N, box_width, kernel, method, EOS, gamma, cs,
         alpha, beta, alpha_u, eta, cfl, smoothlength, timestep, mass_rule,
         boundary, viscosity, alpha_min) unless `overrides` gives others (any constructor keyword but
-        scene, n, amplitude and mass; engine="c" or "python").  The scene
+        scene, n, amplitude, mass and the riemann states left, right, x0; engine="c" or "python").  The scene
         stays the header's `init` (a name only: the state is the frame's), so
         the header of a continued run says what it began as, with start_time
         the restart time.  A variable h is solved for starting from the frame's
