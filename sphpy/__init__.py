@@ -33,5 +33,8 @@ def __getattr__(name):
         return sweep
     if name == "convergence":
         from .convergence import convergence
+        # Importing the submodule bound the package's `convergence` to it:
+        # the function takes the name back, or a second call would fail.
+        globals()["convergence"] = convergence
         return convergence
     raise AttributeError(f"module 'sphpy' has no attribute {name!r}")

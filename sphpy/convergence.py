@@ -1,10 +1,14 @@
-"""Error against the exact solution as a function of N, and its fitted order.
+"""Error against a scene's solution as a function of N, and its fitted order.
 
     >>> result = convergence("shock_tube", [225, 450, 900, 1800], gamma=1.4, eta=1.2)
     >>> result.order, result.errors
+    >>> convergence("toro3", [200, 400, 800]).order      # at toro3's end time
 
-The exact solutions are those of `sphpy.exact`: the Riemann problem for the
-(ideal-gas) shock tube, the jump conditions for colliding streams.
+The solutions are those of `sphpy.exact.solution` (docs/physics.md 17.8):
+exact, linear (the sound wave) or a Godunov reference (Shu-Osher, the blast
+wave), each compared inside its window.  The report's two scenes keep the
+report's set-up: the ideal gas unless `eos` is given, t = 0.2 (before
+Sod's waves reach the walls), and the window |x| < 0.4 L (`studies.WINDOW`).
 """
 
 import time
@@ -14,7 +18,12 @@ import numpy as np
 
 from . import exact
 from .errors import InvalidParameterError
-from .simulation import Simulation
+from .simulation import Simulation, scene_defaults
+from .studies import WINDOW
+
+# The report's scenes, compared as the accuracy targets compare them.
+_REPORT_SCENES = ("shock_tube", "colliding_streams")
+_REPORT_TIME = 0.2
 
 
 @dataclass(frozen=True)
@@ -30,38 +39,48 @@ class Convergence:
     steps: np.ndarray
     order: float
     norm: str
+    t: float
+    window: tuple
 
 
-def exact_density(scene, x, t, width, eos="ideal", gamma=5 / 3, cs=1.0):
-    """The exact density of a scene at positions x and time t (valid while
-    no wave has reached a wall)."""
-    if scene == "shock_tube":
-        if eos != "ideal":
-            raise InvalidParameterError("the exact shock tube solution needs eos='ideal'")
-        return exact.sod(x, t, gamma=gamma).rho
-    if scene == "colliding_streams":
-        if eos == "ideal":
-            return exact.colliding_streams(x, t, 1.0, np.sqrt(gamma), 1.0, gamma=gamma).rho
-        return exact.colliding_streams(x, t, 1.0, cs, cs * cs).rho
-    raise InvalidParameterError(f"no exact solution for scene {scene!r}")
-
-
-def density_error(sim, window, norm="l1"):
-    """The `norm` of sim.rho minus the exact density, over `window` (lo, hi)."""
+def scene_solution(sim):
+    """The solution of sim's scene at its particles and time; raises
+    InvalidParameterError if the scene has none (saying why)."""
     p = sim.params
-    rho = exact_density(sim.scene, sim.x, sim.t, p["width"], p["eos"], p["gamma"], p["cs"])
-    return getattr(exact, norm)(sim.rho, rho, exact.window(sim.x, *window))
+    given = {k: p.get(k) for k in exact.PARAMETERS}
+    solution = exact.solution(p["scene"], sim.x, sim.t, **given)
+    if not solution:
+        raise InvalidParameterError(f"no solution to compare with: {solution.reason}")
+    return solution
 
 
-def convergence(scene, ns, t=0.2, window=(-0.4, 0.4), norm="l1", **params):
+def density_error(sim, window=None, norm="l1"):
+    """The `norm` of sim.rho minus the solution's density over `window`
+    (lo, hi), by default the solution's own."""
+    solution = scene_solution(sim)
+    lo, hi = solution.window if window is None else window
+    return getattr(exact, norm)(sim.rho, solution.rho, exact.window(sim.x, lo, hi))
+
+
+def convergence(scene, ns, t=None, window=None, norm="l1", **params):
     """Run `scene` to time `t` for every N in `ns` (other parameters as for
-    `Simulation`; eos defaults to "ideal") and fit the order of the error."""
+    `Simulation`) and fit the order of the density error.  t: the scene's
+    end time unless given (0.2 for shock_tube); window: the solution's
+    (|x| < 0.4 L for the report's scenes) unless given."""
     if norm not in ("l1", "l2", "linf"):
         raise InvalidParameterError(f"invalid norm={norm!r}: must be l1, l2 or linf")
     ns = np.asarray(ns, dtype=int)
     if ns.ndim != 1 or ns.size < 2:
         raise InvalidParameterError("ns must list at least two particle numbers")
-    params.setdefault("eos", "ideal")
+    defaults = scene_defaults(scene)  # also refuses an unknown scene
+    report = scene in _REPORT_SCENES
+    if report:
+        params.setdefault("eos", "ideal")
+    if t is None:
+        t = _REPORT_TIME if report else defaults["end_time"]
+    if window is None and report:
+        half = WINDOW * (params.get("width") or defaults["width"])
+        window = (-half, half)
     errors, times, steps = [], [], []
     for n in ns:
         sim = Simulation(scene, n=int(n), **params)
@@ -69,7 +88,10 @@ def convergence(scene, ns, t=0.2, window=(-0.4, 0.4), norm="l1", **params):
         sim.run(t)
         times.append(time.perf_counter() - start)
         steps.append(sim.steps)
+        if window is None:
+            window = scene_solution(sim).window
         errors.append(density_error(sim, window, norm))
     errors = np.array(errors)
     order = -np.polyfit(np.log(ns), np.log(errors), 1)[0]
-    return Convergence(scene, ns, errors, np.array(times), np.array(steps), float(order), norm)
+    return Convergence(scene, ns, errors, np.array(times), np.array(steps), float(order), norm,
+                       float(t), tuple(window))

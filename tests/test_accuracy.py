@@ -126,6 +126,22 @@ def test_convergence_order():
     # 1800; measured 0.926 (errors 6.91e-3, 3.67e-3, 1.90e-3, 1.01e-3),
     # against 0.660 with the original's masses, whose bias floors the error.
     assert result.order >= 0.9
+    # The name stays the function after a call (importing the submodule
+    # once rebound it to the module).
+    assert callable(sphpy.convergence)
+
+
+def test_convergence_of_a_scene_with_its_own_solution():
+    # Noh's problem at its end time t = 0.6 against sphpy.exact.solution, in
+    # the solution's window (|x| < 0.35, the free surfaces still beyond it).
+    result = sphpy.convergence("noh", [100, 200, 400])
+    assert result.t == 0.6 and result.window == (-0.35, 0.35)
+    assert np.all(np.diff(result.errors) < 0)
+    # A shock's L1 error falls at first order in SPH; measured 1.00 (errors
+    # 0.148, 0.0732, 0.0370).
+    assert result.order >= 0.9
+    with pytest.raises(sphpy.InvalidParameterError, match="uniform: the state does not change"):
+        sphpy.convergence("uniform", [10, 20])
 
 
 # Regression pins: exact numbers that catch any unintended change of the
