@@ -127,6 +127,16 @@ static double eta_min(const sph_kernel_type *K) {
   return K->sigma * w;
 }
 
+/* The largest eta with a root of the h solve for every particle: w <= w(0)
+ * and a support sees each particle at most three times (itself and one image
+ * per end), so h rho_a(h) <= 3 sigma w(0) M for every h, and the heaviest
+ * particle (m_a >= M / N) needs eta m_a = h rho_a.  Above it the solve must
+ * fail, and the lattice sums of the mass rule (about R eta terms each) would
+ * first run for ever (docs/physics.md, smoothing length). */
+static double eta_max(const sph_kernel_type *K, size_t n) {
+  return 3.0 * (double)n * eta_min(K);
+}
+
 /* The Riemann states: refused by a scene with states of its own or none;
  * rho > 0, P >= 0, all finite, x0 strictly inside the box (14.7). */
 static int check_states(const sph_params *par, const sph_scene_type *scene,
@@ -239,6 +249,12 @@ int sph_params_check(const sph_params *given, sph_error_record *err) {
                      "the %s kernel), below which the smoothing-length solve "
                      "has no root and h collapses to 0",
                      par->eta, eta_min(K), K->name);
+  if (par->smoothing_length == 0.0 && !(par->eta <= eta_max(K, par->n)))
+    return sph_error(err, GSL_EINVAL,
+                     "invalid eta = %.17g: must be at most %.17g (3 N sigma "
+                     "w(0) for N = %zu and the %s kernel), above which no h "
+                     "solves h = eta m / rho for the heaviest particle",
+                     par->eta, eta_max(K, par->n), par->n, K->name);
   if (!(isfinite(par->timestep) && par->timestep >= 0.0))
     return bad(err, "timestep", par->timestep,
                "0 (adaptive) or finite and > 0");
@@ -631,9 +647,14 @@ int sph_sim_alloc(sph_sim **out, const sph_params *given,
   const sph_params *par = &resolved;
   sph_scene_params s;
   int status = sph_params_check(par, err);
-  if (!status) status = scene_params(par, &s, err);
+  /* Memory is refused first: the mass rule's lattice sums grow with N. */
   if (!status) status = setup(out, par, err);
   if (status) return status;
+  if ((status = scene_params(par, &s, err))) {
+    sph_sim_free(*out);
+    *out = NULL;
+    return status;
+  }
   sph_particles *p = (*out)->p;
   sph_scene_lookup(par->scene)->fill(&s, p->x.vector.data, p->v.vector.data,
                                      p->u->data, p->m->data);

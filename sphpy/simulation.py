@@ -159,6 +159,23 @@ def _h_cap(width, boundary, kernel):
     return width * (0.5 if boundary == "periodic" else 1.0) / reference.KERNELS[kernel].support
 
 
+def _eta(eta, n, kernel, smoothing_length):
+    """eta > 0 and, for a variable h, at most 3 N sigma w(0): a support sees each
+    particle at most three times (itself and one image per end) and w <= w(0), so
+    h rho_a <= 3 sigma w(0) M, while the heaviest particle (m_a >= M/N) needs
+    h rho_a = eta m_a; above the bound no h solves it, and the scenes' lattice sums
+    (about R eta terms each) would first exhaust time and memory (csrc/sph_sim.c
+    eta_max)."""
+    eta = _number("eta", eta, 0.0, low_open=True)
+    K = reference.KERNELS[kernel]
+    bound = 3.0 * n * K.sigma * float(K.w(0.0))
+    if smoothing_length is None and not eta <= bound:
+        raise _bad("eta", eta, f"at most {bound:g} (3 N sigma w(0) for N = {n} and the "
+                   f"{kernel} kernel), above which no h solves h = eta m / rho for the "
+                   "heaviest particle")
+    return eta
+
+
 def _first(mask):
     return int(np.flatnonzero(mask)[0])
 
@@ -377,7 +394,7 @@ class Simulation:
             alpha=alpha, viscosity=viscosity, alpha_min=alpha_min,
             beta=_number("beta", beta, 0.0),
             alpha_u=_number("alpha_u", alpha_u, 0.0),
-            eta=_number("eta", eta, 0.0, low_open=True),
+            eta=_eta(eta, n, kernel, smoothing_length),
             cfl=_number("cfl", cfl, 0.0, low_open=True),
             cs=_number("cs", cs, 0.0, low_open=True),
             engine=_choice("engine", engine, ENGINES),

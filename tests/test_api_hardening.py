@@ -70,6 +70,33 @@ def test_eta_too_small_for_the_kernel(engine):
 
 
 @pytest.mark.parametrize("engine", ENGINES)
+def test_eta_too_large_for_any_h(engine):
+    # 3 N sigma w(0) = 3 * 30 * 2/3 = 60: above it no h solves h rho = eta m
+    # for the heaviest particle (csrc/sph_sim.c eta_max); eta = 1e20 used to
+    # hang the C engine in the mass rule's lattice sums and raise numpy's
+    # "Maximum allowed size exceeded" ValueError in the twin.
+    with pytest.raises(InvalidParameterError, match="eta.*at most 60"):
+        sphpy.Simulation("uniform", n=30, eta=1e20, engine=engine)
+    with pytest.raises(InvalidParameterError, match="eta.*at most 60"):
+        sphpy.Simulation("uniform", n=30, eta=60.5, engine=engine)
+    # At the bound the set-up is tried, and fails in the h solve (h > L/R).
+    with pytest.raises(NumericalError):
+        sphpy.Simulation("uniform", n=30, eta=60, engine=engine)
+    # A fixed h has no such bound.
+    sphpy.Simulation("uniform", n=30, eta=1e20, smoothing_length=0.1, engine=engine)
+
+
+def test_binary_restart_refuses_an_eta_too_large(run_binary, tmp_path):
+    assert run_binary("-N", "20", "-t", "0.01", "-q", "-f", "a.tsv").returncode == 0
+    path = tmp_path / "a.tsv"
+    lines = path.read_text().split("\n")
+    path.write_text("\n".join([lines[0].replace("eta=1.3", "eta=1e300")] + lines[1:]))
+    result = run_binary("--restart", "a.tsv", "-f", "b.tsv", timeout=60)
+    assert result.returncode == 2 and "line 1: invalid eta" in result.stderr, result.stderr
+    assert not (tmp_path / "b.tsv").exists()
+
+
+@pytest.mark.parametrize("engine", ENGINES)
 def test_warnings(engine):
     with pytest.warns(UserWarning, match="see no neighbour"):
         sphpy.Simulation("uniform", n=90, smoothing_length=1e-6, engine=engine)

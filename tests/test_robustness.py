@@ -43,6 +43,9 @@ BAD = [
     (["-w", "0.01", "-s", "0.1"], {"binary": "smoothing length", "sphpy": "-s"}),  # L/2 = 0.005
     (["--eta", "0"], {"binary": "eta", "sphpy": "--eta"}),
     (["--eta", "0.5"], {"binary": "eta", "sphpy": "--eta"}),  # below sigma w(0) = 2/3: C's check
+    # Above 3 N sigma w(0) = 400 for N = 200: no h solves h = eta m / rho; the mass
+    # rule's lattice sums (about 2 eta terms each) used to run for ever.
+    (["--eta", "1e20"], {"binary": "eta", "sphpy": "--eta"}),
     (["--gamma", "1"], {"binary": "gamma", "sphpy": "--gamma"}),  # gamma > 1
     (["--gamma", "x"], "--gamma"), (["--cs", "0"], {"binary": "cs", "sphpy": "--cs"}),
     (["--cfl", "-0.1"], {"binary": "cfl", "sphpy": "--cfl"}),
