@@ -807,6 +807,15 @@ int sph_sim_step(sph_sim *sim, double dt, double t_stop, double *dt_taken) {
                      sim->t);
   const int clipped = dt >= t_stop - sim->t;
   if (clipped) dt = t_stop - sim->t;
+  /* A step below half the rounding unit of t leaves t where it was, and a
+   * run would repeat it for ever (a fixed -h 1e-12 restarted at t = 1e5). */
+  if (!clipped && sim->t + dt == sim->t) {
+    sph_error_failure(err, GSL_ETOL, "dt", -1, dt,
+                      "timestep dt = %.17g does not advance t = %.17g (it "
+                      "is below half the rounding unit of t)", dt, sim->t);
+    err->t = sim->t;
+    return GSL_ETOL;
+  }
 
   sph_particles *p = sim->p;
   const size_t order_changes = sim->order_changes;

@@ -158,6 +158,44 @@ def test_order_changes_are_counted():
     assert sim.order_changes == 1 and np.all(np.diff(sim.x) >= 0)
 
 
+def _restart_file_at(run_binary, tmp_path, t):
+    """A run's file whose header says it started at t (no energy log: the
+    time is the header's)."""
+    assert run_binary("-N", "30", "-t", "0.01", "-q", "-f", "a.tsv").returncode == 0
+    (tmp_path / "a.ev").unlink()
+    path = tmp_path / "a.tsv"
+    lines = path.read_text().split("\n")
+    path.write_text("\n".join([lines[0] + f"\tstart_time={t!r}"] + lines[1:]))
+    return path
+
+
+def test_binary_step_that_does_not_advance_t(run_binary, tmp_path):
+    # At t = 1e5 half the rounding unit of t is 7.3e-12 (2^-37): t + 1e-12 == t,
+    # and the run used to repeat that step for ever.
+    _restart_file_at(run_binary, tmp_path, 1e5)
+    result = run_binary("--restart", "a.tsv", "-h", "1e-12", "-t", "100000.02", "-q",
+                        "-f", "b.tsv", timeout=60)
+    assert result.returncode == 3 and "does not advance t" in result.stderr, result.stderr
+    assert len(result.stderr.splitlines()) == 1
+    data = sphpy.read_tsv(tmp_path / "b.tsv")  # the restart state, a valid file
+    assert data.times[-1] == pytest.approx(1e5 + 0.01, rel=0, abs=1e-9)
+
+
+@pytest.mark.parametrize("engine", ["c", "python"])
+def test_step_that_does_not_advance_t(run_binary, tmp_path, engine):
+    path = _restart_file_at(run_binary, tmp_path, 1e5)
+    sim = sphpy.Simulation.from_tsv(path, timestep=1e-12, engine=engine)
+    x = sim.x.copy()
+    with pytest.raises(TimestepError) as info:
+        sim.run(sim.t + 0.01)
+    assert info.value.quantity == "dt" and info.value.value == 1e-12
+    np.testing.assert_array_equal(sim.x, x)  # refused before the step
+    # A step of one's own too.
+    sim = sphpy.Simulation.from_tsv(path, dt_min=0.0, engine=engine)
+    with pytest.raises(TimestepError, match="does not advance t"):
+        sim.step(dt=1e-13)
+
+
 def test_step_limit():
     sim = sphpy.Simulation("shock_tube", n=90, max_steps=3)
     with pytest.raises(TimestepError) as info:
