@@ -211,6 +211,14 @@ static void option_name(int c, char *buf, size_t size) {
   snprintf(buf, size, "-%c", c);
 }
 
+/* A fixed timestep too small for the run (sph_timestep_stalls). */
+static int stalls(double dt, double t_start, double t_end) {
+  fprintf(stderr, "SPH: invalid -h %.17g: too small to go from t = %.17g to "
+          "%.17g (t + dt == t on the way) (SPH -? for help)\n", dt, t_start,
+          t_end);
+  return 2;
+}
+
 /* 0 to run, -1 for help (exit 0), else the exit status. */
 static int parse(int argc, char **argv, options *o) {
   char *seen = o->seen, name[32];
@@ -305,6 +313,9 @@ static int parse(int argc, char **argv, options *o) {
             "-? for help)\n", o->duration, o->dump_interval, SPH_DUMPS_MAX);
     return 2;
   }
+  if (o->par.timestep > 0.0 && !o->perf &&
+      sph_timestep_stalls(o->par.timestep, 0.0, o->duration))
+    return stalls(o->par.timestep, 0.0, o->duration);
   sph_error_record err;
   if (sph_params_check(&o->par, &err)) {
     fprintf(stderr, "SPH: %s (SPH -? for help)\n", err.message);
@@ -502,6 +513,9 @@ static int restart(options *o, sph_sim **sim, double *t_end,
     snprintf(end, sizeof end, "%.17g", *t_end);
     code = fail_input("end time %s is before the restart time %s", end, t);
   }
+  if (!code && par.timestep > 0.0 &&
+      sph_timestep_stalls(par.timestep, d.t, *t_end))
+    code = stalls(par.timestep, d.t, *t_end);
   if (!code && sph_dump_count(*t_end - d.t, *dump_interval) < 0) {
     fprintf(stderr, "SPH: invalid end time %g with -d %g: more than %ld "
             "dumps (SPH -? for help)\n", *t_end, *dump_interval,

@@ -914,6 +914,13 @@ double sph_dump_time(long k, double span, double dump_interval) {
                                                   : (double)k * dump_interval;
 }
 
+int sph_timestep_stalls(double dt, double t_start, double t_end) {
+  /* The last t before t_end: a step from there is not clipped if dt is
+   * below its rounding unit. */
+  const double t_last = nextafter(t_end, t_start);
+  return t_end > t_start && (t_start + dt == t_start || t_last + dt == t_last);
+}
+
 /* A fixed timestep dt: the run's step j (counted from its start, 1 ...)
  * ends at t_start + j dt, to a relative 1e-12 (the rounding guard of
  * sph_dump_count), past `offset` (a dump time or the run's span, measured
@@ -954,6 +961,11 @@ int sph_sim_run(sph_sim *sim, double t_end, double dump_interval,
                      "invalid duration %.17g and dump interval %.17g: more "
                      "than %ld dumps", span, dump_interval, SPH_DUMPS_MAX);
   const double fixed = sim->par.timestep;
+  if (fixed > 0.0 && sph_timestep_stalls(fixed, t_start, t_end))
+    return sph_error(err, GSL_EINVAL,
+                     "invalid timestep = %.17g: too small to go from t = "
+                     "%.17g to %.17g (t + dt == t on the way)",
+                     fixed, t_start, t_end);
   sph_output *out;
   int status = sph_output_open(&out, sim, path, t_end, dump_interval);
   if (status) return status;

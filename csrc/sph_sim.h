@@ -179,6 +179,13 @@ int sph_sim_run(sph_sim *sim, double t_end, double dump_interval,
 long sph_dump_count(double span, double dump_interval);
 double sph_dump_time(long k, double span, double dump_interval);
 
+/* Whether a fixed timestep dt would stall somewhere between t_start and
+ * t_end (t + dt == t: below half the rounding unit of t), judged by the two
+ * ends, where |t| and its rounding unit are largest.  From t = 0 the stall
+ * comes at t = 2 dt / epsilon, after 9e15 steps; sph_sim_run refuses such a
+ * run before its first step. */
+int sph_timestep_stalls(double dt, double t_start, double t_end);
+
 const sph_params *sph_sim_params(const sph_sim *sim);
 size_t sph_sim_n(const sph_sim *sim);
 double sph_sim_t(const sph_sim *sim);

@@ -322,7 +322,7 @@ def _run(args):
             return 130
     # The scene's end time without -t, and then its end time / 100 without -d
     # (docs/physics.md 14.6; csrc/main.c parse).
-    from .simulation import scene_defaults
+    from .simulation import scene_defaults, timestep_stalls
     typed = getattr(args, "typed", {})
     if "duration" not in typed:
         args.duration = scene_defaults(args.init)["end_time"]
@@ -332,6 +332,10 @@ def _run(args):
     if not args.duration / args.dump_interval * (1.0 - 1e-12) <= _DUMPS_MAX:
         return _fail(args, f"invalid until={args.duration!r} with "
                            f"dump_interval={args.dump_interval!r}: more than 1e8 dumps")
+    if args.timestep is not None and not args.perf and \
+            timestep_stalls(args.timestep, 0.0, args.duration):
+        return _fail(args, f"invalid timestep={args.timestep!r}: must be large enough to go "
+                           f"from t = 0 to {args.duration!r} (t + dt == t on the way)")
     try:
         if args.perf:
             _perf_tests(args)

@@ -618,6 +618,10 @@ class Simulation:
                 raise InvalidParameterError(
                     f"invalid until={_show(until)} with dump_interval={_show(interval)}: more "
                     f"than 1e8 dumps") from None
+        fixed = self._params["timestep"]
+        if fixed is not None and timestep_stalls(fixed, t0, until):
+            raise _bad("timestep", fixed, f"large enough to go from t = {t0!r} to {until!r} "
+                       "(t + dt == t on the way)")
         if progress is None:
             progress = sys.stderr.isatty()
         writer = None if output is None else self._writer(output, until, interval)
@@ -626,7 +630,6 @@ class Simulation:
             from tqdm import tqdm
             bar = tqdm(total=until - t0, unit="t", leave=False)
         engine = self._live
-        fixed = self._params["timestep"]
         span = until - t0
         steps = 0  # of this run
 
@@ -665,6 +668,15 @@ class Simulation:
                 bar.close()
             if writer is not None:
                 writer.close()
+
+
+def timestep_stalls(dt, t_start, t_end):
+    """Whether a fixed timestep dt would stall between t_start and t_end (t + dt ==
+    t), judged at the two ends, where |t| and its rounding unit are largest: from
+    t = 0 the stall comes at t = 2 dt / epsilon, after 9e15 steps, so such a run is
+    refused before its first step (csrc/sph_sim.c sph_timestep_stalls)."""
+    t_last = math.nextafter(t_end, t_start)  # a step from here is not clipped
+    return t_end > t_start and (t_start + dt == t_start or t_last + dt == t_last)
 
 
 def _step(engine, dt, t_stop):

@@ -36,7 +36,9 @@ BAD = [
     (["-N", ""], "-N"), (["-N", "100abc"], "-N"),
     (["-t", "nan"], "-t"), (["-t", "inf"], "-t"), (["-t", "-1"], "-t"), (["-d", "-1"], "-d"),
     (["-d", "0"], "-d"), (["-w", "inf"], "-w"), (["-w", "0"], "-w"), (["-s", "-0.1"], "-s"),
-    (["-h", "nan"], "-h"), (["-h", "0"], "-h"), (["-i", ""], "-i"), (["-i", "foo"], "-i"),
+    (["-h", "nan"], "-h"), (["-h", "0"], "-h"),
+    # 1 + 1e-300 == 1: the run would stall at t = 2 dt / epsilon, after 9e15 steps.
+    (["-h", "1e-300"], "-h"), (["-i", ""], "-i"), (["-i", "foo"], "-i"),
     (["-e", "gas"], "-e"), (["-m", "rk4"], "-m"), (["-k", "nope"], "-k"),
     (["-N", "9", "-N", "9"], "-N"), (["--nope"], "--nope"),
     (["-s", "0.9"], {"binary": "smoothing length", "sphpy": "-s"}),  # h <= L/2 = 0.5
@@ -169,25 +171,26 @@ def _restart_file_at(run_binary, tmp_path, t):
     return path
 
 
-def test_binary_step_that_does_not_advance_t(run_binary, tmp_path):
+def test_binary_fixed_step_that_does_not_advance_t(run_binary, tmp_path):
     # At t = 1e5 half the rounding unit of t is 7.3e-12 (2^-37): t + 1e-12 == t,
     # and the run used to repeat that step for ever.
     _restart_file_at(run_binary, tmp_path, 1e5)
     result = run_binary("--restart", "a.tsv", "-h", "1e-12", "-t", "100000.02", "-q",
                         "-f", "b.tsv", timeout=60)
-    assert result.returncode == 3 and "does not advance t" in result.stderr, result.stderr
-    assert len(result.stderr.splitlines()) == 1
-    data = sphpy.read_tsv(tmp_path / "b.tsv")  # the restart state, a valid file
-    assert data.times[-1] == pytest.approx(1e5 + 0.01, rel=0, abs=1e-9)
+    assert result.returncode == 2 and "too small to go from" in result.stderr, result.stderr
+    assert len(result.stderr.splitlines()) == 1 and not (tmp_path / "b.tsv").exists()
 
 
 @pytest.mark.parametrize("engine", ["c", "python"])
 def test_step_that_does_not_advance_t(run_binary, tmp_path, engine):
     path = _restart_file_at(run_binary, tmp_path, 1e5)
     sim = sphpy.Simulation.from_tsv(path, timestep=1e-12, engine=engine)
+    with pytest.raises(InvalidParameterError, match="timestep.*too small|large enough"):
+        sim.run(sim.t + 0.01, output=tmp_path / "b.tsv")
+    assert not (tmp_path / "b.tsv").exists()
     x = sim.x.copy()
     with pytest.raises(TimestepError) as info:
-        sim.run(sim.t + 0.01)
+        sim.step(t_stop=sim.t + 0.01)
     assert info.value.quantity == "dt" and info.value.value == 1e-12
     np.testing.assert_array_equal(sim.x, x)  # refused before the step
     # A step of one's own too.
