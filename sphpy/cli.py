@@ -33,9 +33,16 @@ class _Parser(argparse.ArgumentParser):
 
 # --- values: each converter raises ValueError(what was expected) ----------
 
+def _as_binary_reads(text):
+    """Whether Python reads `text` as the binary's strtod and strtoll do: they
+    take no digit separators ('1_0', which float() reads as 10), no digits but
+    ASCII ones and nothing after the number (leading blanks they skip)."""
+    return text.isascii() and "_" not in text and text == text.rstrip()
+
+
 def _finite(text):
     try:
-        value = float(text)
+        value = float(text) if _as_binary_reads(text) else math.nan
     except ValueError:
         value = math.nan
     if not math.isfinite(value):
@@ -65,14 +72,14 @@ def _state(text):
         state = tuple(_finite(part) for part in parts)
     except ValueError:
         state = ()
-    if len(state) != 3 or "_" in text:
+    if len(state) != 3:
         raise ValueError("expected RHO,V,P (three finite numbers separated by commas)")
     return state
 
 
 def _count(text):
     try:
-        value = int(text, 10)
+        value = int(text, 10) if _as_binary_reads(text) else 0
     except ValueError:
         value = 0
     if value < 1:

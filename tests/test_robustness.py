@@ -34,6 +34,10 @@ BAD = [
     (["-N", "abc"], "-N"), (["-N", "-5"], "-N"), (["-N", "0"], "-N"),
     (["-N", "1000000000000"], "-N"),  # above SPH_N_MAX = 1e10 (csrc/sph_sim.h)
     (["-N", ""], "-N"), (["-N", "100abc"], "-N"),
+    # What Python's int() and float() read but the binary's strtoll and strtod do
+    # not: digit separators (read as 10 and 13), non-ASCII digits, trailing blanks.
+    (["-N", "1_0"], "-N"), (["--eta", "1_3"], "--eta"), (["-N", "\u0661\u0660"], "-N"),
+    (["-t", "0.1 "], "-t"), (["--left", "1_0,0,1"], "--left"),
     (["-t", "nan"], "-t"), (["-t", "inf"], "-t"), (["-t", "-1"], "-t"), (["-d", "-1"], "-d"),
     (["-d", "0"], "-d"), (["-w", "inf"], "-w"), (["-w", "0"], "-w"), (["-s", "-0.1"], "-s"),
     (["-h", "nan"], "-h"), (["-h", "0"], "-h"),
