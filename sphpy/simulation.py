@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 import numbers
+import os
 import sys
 import warnings
 
@@ -547,6 +548,8 @@ class Simulation:
         taken.  A failure raises `NumericalError` (or a subclass) and leaves
         the state of before the step."""
         dt = _number("dt", dt, 0.0, low_open=True, optional=True)
+        if isinstance(t_stop, bool) or not isinstance(t_stop, numbers.Real):
+            raise _bad("t_stop", t_stop, "a real number")
         if not t_stop > self.t:
             raise _bad("t_stop", t_stop, f"> t = {self.t!r}")
         return _step(self._live, dt, t_stop)
@@ -624,6 +627,13 @@ class Simulation:
                        "(t + dt == t on the way)")
         if progress is None:
             progress = sys.stderr.isatty()
+        if output is not None:
+            # Both writers take a str (the C engine's would write str(123) or
+            # "b'...'" for bytes).
+            try:
+                output = os.fsdecode(os.fspath(output))
+            except TypeError:
+                raise _bad("output", output, "a path (str, bytes or os.PathLike)") from None
         writer = None if output is None else self._writer(output, until, interval)
         bar = None
         if progress and times:

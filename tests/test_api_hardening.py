@@ -86,6 +86,23 @@ def test_eta_too_large_for_any_h(engine):
     sphpy.Simulation("uniform", n=30, eta=1e20, smoothing_length=0.1, engine=engine)
 
 
+@pytest.mark.parametrize("engine", ENGINES)
+def test_step_and_run_refuse_arguments_of_the_wrong_type(engine, tmp_path, monkeypatch):
+    # t_stop used to reach a bare comparison (TypeError, or numpy's ValueError
+    # for an array); output=123 made the C engine write a file "123" and the
+    # twin raise TypeError.
+    monkeypatch.chdir(tmp_path)
+    sim = sphpy.Simulation("uniform", n=30, engine=engine)
+    for t_stop in ("1", None, [1.0], np.array([1.0, 2.0]), True):
+        with pytest.raises(InvalidParameterError, match="t_stop"):
+            sim.step(t_stop=t_stop)
+    with pytest.raises(InvalidParameterError, match="output"):
+        sim.run(0.01, output=123)
+    assert list(tmp_path.iterdir()) == [] and sim.t == 0
+    sim.run(0.01, output=bytes(tmp_path / "b.tsv"))  # a bytes path is a path
+    assert sphpy.read_tsv(tmp_path / "b.tsv").times[-1] == 0.01
+
+
 def test_binary_restart_refuses_an_eta_too_large(run_binary, tmp_path):
     assert run_binary("-N", "20", "-t", "0.01", "-q", "-f", "a.tsv").returncode == 0
     path = tmp_path / "a.tsv"
