@@ -504,8 +504,10 @@ static int restart(options *o, sph_sim **sim, double *t_end,
   apply_given(&par, o);
   const double planned = d.start_time + d.duration;
   *t_end = o->seen['t'] ? o->duration : isfinite(planned) ? planned : d.t;
+  /* A header's dump_interval that is not > 0 is as none (header_time). */
   *dump_interval = o->seen['d'] ? o->dump_interval
-                   : isfinite(d.dump_interval) ? d.dump_interval : 0.01;
+                   : isfinite(d.dump_interval) && d.dump_interval > 0.0
+                       ? d.dump_interval : 0.01;
   char t[64];
   snprintf(t, sizeof t, "%.17g", d.t);
   if (!code && !(*t_end >= d.t)) {

@@ -276,7 +276,7 @@ _RESTART_OVERRIDES = {
 def _restart(args):
     """`run --restart FILE`, as the binary's (csrc/main.c restart)."""
     from .io import read_tsv
-    from .simulation import Simulation
+    from .simulation import Simulation, header_dump_interval
 
     typed = getattr(args, "typed", {})
     for dest in ("n", "init", "mass", "amplitude", "left", "right", "x0"):
@@ -301,7 +301,7 @@ def _restart(args):
         until = args.duration
     else:
         until = planned if isinstance(planned, float) and math.isfinite(planned) else sim.t
-    interval = args.dump_interval if "dump_interval" in typed else header.get("dump_interval", 0.01)
+    interval = args.dump_interval if "dump_interval" in typed else header_dump_interval(header)
     if not until >= sim.t:
         return _fail(args, f"end time {until!r} is before the restart time {sim.t!r}")
     if not (until - sim.t) / interval * (1.0 - 1e-12) <= _DUMPS_MAX:

@@ -309,7 +309,7 @@ class Simulation:
         # run(until=None): the end the file's run aimed at, its dump interval.
         planned = header.get("start_time", 0.0) + header.get("duration", math.nan)
         self._end_time = planned if math.isfinite(planned) else None
-        self._dump_interval = header.get("dump_interval", 0.01)
+        self._dump_interval = header_dump_interval(header)
         alpha = None if data.alpha is None else data.alpha[frame]
         self._from_arrays(data.x[frame], data.v[frame], data.u[frame], data.m[frame],
                           params.pop("width"), boundary, params,
@@ -730,6 +730,15 @@ def _restart_twin(engine, h, t, alpha):
         engine._evaluate()
     except reference._Failure as f:
         raise engine._error(f, engine.t, None) from None
+
+
+def header_dump_interval(header):
+    """A restart's dump interval: the header's, or 0.01 where it has none that is
+    finite and > 0 (a dump_interval=0 divided by zero in `sphpy run --restart`;
+    sphpy.io and csrc/sph_input.c rebuild no times from such a one either)."""
+    interval = header.get("dump_interval")
+    good = isinstance(interval, numbers.Real) and math.isfinite(interval) and interval > 0
+    return float(interval) if good else 0.01
 
 
 def _header_params(header, path):

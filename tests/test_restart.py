@@ -329,3 +329,19 @@ def test_cli_restart_matches_the_binary(run_binary, tmp_path, monkeypatch):
     assert main(["run", "-f", "py.tsv", "--restart", "p.tsv", "-t", "0.03", "--engine",
                  "python", "-q"]) == 0
     assert sphpy.read_tsv(tmp_path / "py.tsv").times[-1] == 0.03
+
+
+def test_restart_from_a_header_with_a_zero_dump_interval(run_binary, tmp_path, monkeypatch):
+    # The energy log gives the time; dump_interval=0 is as none (sph_input.c
+    # header_time, sphpy.io): 0.01 then.  `sphpy run` used to divide by it
+    # (a ZeroDivisionError traceback, exit 1), the binary to refuse "-d 0".
+    from sphpy.cli import main
+    assert run_binary("-f", "a.tsv", "-N", "30", "-t", "0.02", "-q").returncode == 0
+    path = tmp_path / "a.tsv"
+    path.write_text(path.read_text().replace("dump_interval=0.01", "dump_interval=0", 1))
+    assert run_binary("-f", "bin.tsv", "--restart", "a.tsv", "-t", "0.04", "-q").returncode == 0
+    monkeypatch.chdir(tmp_path)
+    assert main(["run", "-f", "cli.tsv", "--restart", "a.tsv", "-t", "0.04", "-q"]) == 0
+    assert (tmp_path / "cli.tsv").read_bytes() == (tmp_path / "bin.tsv").read_bytes()
+    np.testing.assert_allclose(sphpy.read_tsv(tmp_path / "cli.tsv").times, [0.02, 0.03, 0.04],
+                               rtol=0, atol=1e-15)  # 0.02 + k 0.01: rounding of the sums
