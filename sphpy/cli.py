@@ -33,9 +33,16 @@ class _Parser(argparse.ArgumentParser):
 
 # --- values: each converter raises ValueError(what was expected) ----------
 
+def _as_binary_reads(text):
+    """Whether Python reads `text` as the binary's strtod and strtoll do: they
+    take no digit separators ('1_0', which float() reads as 10), no digits but
+    ASCII ones and nothing after the number (leading blanks they skip)."""
+    return text.isascii() and "_" not in text and text == text.rstrip()
+
+
 def _finite(text):
     try:
-        value = float(text)
+        value = float(text) if _as_binary_reads(text) else math.nan
     except ValueError:
         value = math.nan
     if not math.isfinite(value):
@@ -65,14 +72,14 @@ def _state(text):
         state = tuple(_finite(part) for part in parts)
     except ValueError:
         state = ()
-    if len(state) != 3 or "_" in text:
+    if len(state) != 3:
         raise ValueError("expected RHO,V,P (three finite numbers separated by commas)")
     return state
 
 
 def _count(text):
     try:
-        value = int(text, 10)
+        value = int(text, 10) if _as_binary_reads(text) else 0
     except ValueError:
         value = 0
     if value < 1:
@@ -269,7 +276,7 @@ _RESTART_OVERRIDES = {
 def _restart(args):
     """`run --restart FILE`, as the binary's (csrc/main.c restart)."""
     from .io import read_tsv
-    from .simulation import Simulation
+    from .simulation import Simulation, header_dump_interval
 
     typed = getattr(args, "typed", {})
     for dest in ("n", "init", "mass", "amplitude", "left", "right", "x0"):
@@ -294,7 +301,7 @@ def _restart(args):
         until = args.duration
     else:
         until = planned if isinstance(planned, float) and math.isfinite(planned) else sim.t
-    interval = args.dump_interval if "dump_interval" in typed else header.get("dump_interval", 0.01)
+    interval = args.dump_interval if "dump_interval" in typed else header_dump_interval(header)
     if not until >= sim.t:
         return _fail(args, f"end time {until!r} is before the restart time {sim.t!r}")
     if not (until - sim.t) / interval * (1.0 - 1e-12) <= _DUMPS_MAX:
@@ -322,7 +329,7 @@ def _run(args):
             return 130
     # The scene's end time without -t, and then its end time / 100 without -d
     # (docs/physics.md 14.6; csrc/main.c parse).
-    from .simulation import scene_defaults
+    from .simulation import scene_defaults, timestep_stalls
     typed = getattr(args, "typed", {})
     if "duration" not in typed:
         args.duration = scene_defaults(args.init)["end_time"]
@@ -332,6 +339,10 @@ def _run(args):
     if not args.duration / args.dump_interval * (1.0 - 1e-12) <= _DUMPS_MAX:
         return _fail(args, f"invalid until={args.duration!r} with "
                            f"dump_interval={args.dump_interval!r}: more than 1e8 dumps")
+    if args.timestep is not None and not args.perf and \
+            timestep_stalls(args.timestep, 0.0, args.duration):
+        return _fail(args, f"invalid timestep={args.timestep!r}: must be large enough to go "
+                           f"from t = 0 to {args.duration!r} (t + dt == t on the way)")
     try:
         if args.perf:
             _perf_tests(args)

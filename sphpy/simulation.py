@@ -14,13 +14,14 @@ from __future__ import annotations
 
 import math
 import numbers
+import os
 import sys
 import warnings
 
 import numpy as np
 
 from . import reference
-from .errors import EngineMemoryError, InvalidParameterError, SPHError
+from .errors import EngineMemoryError, InvalidParameterError, SPHError, TimestepError
 from .io import EnergyLogWriter, TsvWriter, energy_log_path, read_tsv, run_header
 
 def _names(registry, twin):
@@ -159,6 +160,23 @@ def _h_cap(width, boundary, kernel):
     return width * (0.5 if boundary == "periodic" else 1.0) / reference.KERNELS[kernel].support
 
 
+def _eta(eta, n, kernel, smoothing_length):
+    """eta > 0 and, for a variable h, at most 3 N sigma w(0): a support sees each
+    particle at most three times (itself and one image per end) and w <= w(0), so
+    h rho_a <= 3 sigma w(0) M, while the heaviest particle (m_a >= M/N) needs
+    h rho_a = eta m_a; above the bound no h solves it, and the scenes' lattice sums
+    (about R eta terms each) would first exhaust time and memory (csrc/sph_sim.c
+    eta_max)."""
+    eta = _number("eta", eta, 0.0, low_open=True)
+    K = reference.KERNELS[kernel]
+    bound = 3.0 * n * K.sigma * float(K.w(0.0))
+    if smoothing_length is None and not eta <= bound:
+        raise _bad("eta", eta, f"at most {bound:g} (3 N sigma w(0) for N = {n} and the "
+                   f"{kernel} kernel), above which no h solves h = eta m / rho for the "
+                   "heaviest particle")
+    return eta
+
+
 def _first(mask):
     return int(np.flatnonzero(mask)[0])
 
@@ -291,7 +309,7 @@ class Simulation:
         # run(until=None): the end the file's run aimed at, its dump interval.
         planned = header.get("start_time", 0.0) + header.get("duration", math.nan)
         self._end_time = planned if math.isfinite(planned) else None
-        self._dump_interval = header.get("dump_interval", 0.01)
+        self._dump_interval = header_dump_interval(header)
         alpha = None if data.alpha is None else data.alpha[frame]
         self._from_arrays(data.x[frame], data.v[frame], data.u[frame], data.m[frame],
                           params.pop("width"), boundary, params,
@@ -377,7 +395,7 @@ class Simulation:
             alpha=alpha, viscosity=viscosity, alpha_min=alpha_min,
             beta=_number("beta", beta, 0.0),
             alpha_u=_number("alpha_u", alpha_u, 0.0),
-            eta=_number("eta", eta, 0.0, low_open=True),
+            eta=_eta(eta, n, kernel, smoothing_length),
             cfl=_number("cfl", cfl, 0.0, low_open=True),
             cs=_number("cs", cs, 0.0, low_open=True),
             engine=_choice("engine", engine, ENGINES),
@@ -530,9 +548,11 @@ class Simulation:
         taken.  A failure raises `NumericalError` (or a subclass) and leaves
         the state of before the step."""
         dt = _number("dt", dt, 0.0, low_open=True, optional=True)
+        if isinstance(t_stop, bool) or not isinstance(t_stop, numbers.Real):
+            raise _bad("t_stop", t_stop, "a real number")
         if not t_stop > self.t:
             raise _bad("t_stop", t_stop, f"> t = {self.t!r}")
-        return self._live.step(dt, t_stop)
+        return _step(self._live, dt, t_stop)
 
     def density(self, from_scratch: bool = False, h0: float | None = None) -> None:
         """Recompute h, rho and P at the current positions (used for timing).
@@ -601,15 +621,25 @@ class Simulation:
                 raise InvalidParameterError(
                     f"invalid until={_show(until)} with dump_interval={_show(interval)}: more "
                     f"than 1e8 dumps") from None
+        fixed = self._params["timestep"]
+        if fixed is not None and timestep_stalls(fixed, t0, until):
+            raise _bad("timestep", fixed, f"large enough to go from t = {t0!r} to {until!r} "
+                       "(t + dt == t on the way)")
         if progress is None:
             progress = sys.stderr.isatty()
+        if output is not None:
+            # Both writers take a str (the C engine's would write str(123) or
+            # "b'...'" for bytes).
+            try:
+                output = os.fsdecode(os.fspath(output))
+            except TypeError:
+                raise _bad("output", output, "a path (str, bytes or os.PathLike)") from None
         writer = None if output is None else self._writer(output, until, interval)
         bar = None
         if progress and times:
             from tqdm import tqdm
             bar = tqdm(total=until - t0, unit="t", leave=False)
         engine = self._live
-        fixed = self._params["timestep"]
         span = until - t0
         steps = 0  # of this run
 
@@ -627,7 +657,7 @@ class Simulation:
                     if fixed is None:
                         # Adaptive: steps clipped so that t_dump is hit exactly.
                         while engine.t < t_dump:
-                            engine.step(None, t_dump)
+                            _step(engine, None, t_dump)
                     else:
                         # Fixed dt (docs/physics.md section 16): every step is
                         # dt; the dump follows the first step at or past its
@@ -635,8 +665,8 @@ class Simulation:
                         # `until` exactly.
                         last = k == len(times)
                         while engine.t < until and (last or not reaches(steps, k * interval)):
-                            engine.step(until - engine.t if reaches(steps + 1, span) else fixed,
-                                        until)
+                            _step(engine, until - engine.t if reaches(steps + 1, span) else fixed,
+                                  until)
                             steps += 1
                 finally:
                     if bar is not None:
@@ -648,6 +678,35 @@ class Simulation:
                 bar.close()
             if writer is not None:
                 writer.close()
+
+
+def timestep_stalls(dt, t_start, t_end):
+    """Whether a fixed timestep dt would stall between t_start and t_end (t + dt ==
+    t), judged at the two ends, where |t| and its rounding unit are largest: from
+    t = 0 the stall comes at t = 2 dt / epsilon, after 9e15 steps, so such a run is
+    refused before its first step (csrc/sph_sim.c sph_timestep_stalls)."""
+    t_last = math.nextafter(t_end, t_start)  # a step from here is not clipped
+    return t_end > t_start and (t_start + dt == t_start or t_last + dt == t_last)
+
+
+def _step(engine, dt, t_stop):
+    """engine.step(dt, t_stop); for the numpy twin, which has no such check, first
+    the C engine's refusal (csrc/sph_sim.c sph_sim_step) of a step that is not
+    clipped to t_stop and leaves t where it is, below half the rounding unit of t
+    (a fixed timestep of 1e-12 at t = 1e5), which a run would repeat for ever.
+    An adaptive step can stall only when dt_min allows it, and only then is its
+    dt computed here."""
+    t = engine.t
+    if isinstance(engine, reference.Engine):
+        size = dt if dt is not None else engine.timestep
+        if size is None and t + engine.dt_min == t:
+            size = engine.timestep_criterion()[0]
+            size = size if size >= engine.dt_min else None  # the twin's own failure
+        if size is not None and size < t_stop - t and t + size == t:
+            raise TimestepError(f"timestep dt = {size!r} does not advance t = {t!r} (it is "
+                                "below half the rounding unit of t)", t=t, quantity="dt",
+                                value=size)
+    return engine.step(dt, t_stop)
 
 
 def _restart_twin(engine, h, t, alpha):
@@ -671,6 +730,15 @@ def _restart_twin(engine, h, t, alpha):
         engine._evaluate()
     except reference._Failure as f:
         raise engine._error(f, engine.t, None) from None
+
+
+def header_dump_interval(header):
+    """A restart's dump interval: the header's, or 0.01 where it has none that is
+    finite and > 0 (a dump_interval=0 divided by zero in `sphpy run --restart`;
+    sphpy.io and csrc/sph_input.c rebuild no times from such a one either)."""
+    interval = header.get("dump_interval")
+    good = isinstance(interval, numbers.Real) and math.isfinite(interval) and interval > 0
+    return float(interval) if good else 0.01
 
 
 def _header_params(header, path):

@@ -70,6 +70,50 @@ def test_eta_too_small_for_the_kernel(engine):
 
 
 @pytest.mark.parametrize("engine", ENGINES)
+def test_eta_too_large_for_any_h(engine):
+    # 3 N sigma w(0) = 3 * 30 * 2/3 = 60: above it no h solves h rho = eta m
+    # for the heaviest particle (csrc/sph_sim.c eta_max); eta = 1e20 used to
+    # hang the C engine in the mass rule's lattice sums and raise numpy's
+    # "Maximum allowed size exceeded" ValueError in the twin.
+    with pytest.raises(InvalidParameterError, match="eta.*at most 60"):
+        sphpy.Simulation("uniform", n=30, eta=1e20, engine=engine)
+    with pytest.raises(InvalidParameterError, match="eta.*at most 60"):
+        sphpy.Simulation("uniform", n=30, eta=60.5, engine=engine)
+    # At the bound the set-up is tried, and fails in the h solve (h > L/R).
+    with pytest.raises(NumericalError):
+        sphpy.Simulation("uniform", n=30, eta=60, engine=engine)
+    # A fixed h has no such bound.
+    sphpy.Simulation("uniform", n=30, eta=1e20, smoothing_length=0.1, engine=engine)
+
+
+@pytest.mark.parametrize("engine", ENGINES)
+def test_step_and_run_refuse_arguments_of_the_wrong_type(engine, tmp_path, monkeypatch):
+    # t_stop used to reach a bare comparison (TypeError, or numpy's ValueError
+    # for an array); output=123 made the C engine write a file "123" and the
+    # twin raise TypeError.
+    monkeypatch.chdir(tmp_path)
+    sim = sphpy.Simulation("uniform", n=30, engine=engine)
+    for t_stop in ("1", None, [1.0], np.array([1.0, 2.0]), True):
+        with pytest.raises(InvalidParameterError, match="t_stop"):
+            sim.step(t_stop=t_stop)
+    with pytest.raises(InvalidParameterError, match="output"):
+        sim.run(0.01, output=123)
+    assert list(tmp_path.iterdir()) == [] and sim.t == 0
+    sim.run(0.01, output=bytes(tmp_path / "b.tsv"))  # a bytes path is a path
+    assert sphpy.read_tsv(tmp_path / "b.tsv").times[-1] == 0.01
+
+
+def test_binary_restart_refuses_an_eta_too_large(run_binary, tmp_path):
+    assert run_binary("-N", "20", "-t", "0.01", "-q", "-f", "a.tsv").returncode == 0
+    path = tmp_path / "a.tsv"
+    lines = path.read_text().split("\n")
+    path.write_text("\n".join([lines[0].replace("eta=1.3", "eta=1e300")] + lines[1:]))
+    result = run_binary("--restart", "a.tsv", "-f", "b.tsv", timeout=60)
+    assert result.returncode == 2 and "line 1: invalid eta" in result.stderr, result.stderr
+    assert not (tmp_path / "b.tsv").exists()
+
+
+@pytest.mark.parametrize("engine", ENGINES)
 def test_warnings(engine):
     with pytest.warns(UserWarning, match="see no neighbour"):
         sphpy.Simulation("uniform", n=90, smoothing_length=1e-6, engine=engine)

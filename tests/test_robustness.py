@@ -34,15 +34,24 @@ BAD = [
     (["-N", "abc"], "-N"), (["-N", "-5"], "-N"), (["-N", "0"], "-N"),
     (["-N", "1000000000000"], "-N"),  # above SPH_N_MAX = 1e10 (csrc/sph_sim.h)
     (["-N", ""], "-N"), (["-N", "100abc"], "-N"),
+    # What Python's int() and float() read but the binary's strtoll and strtod do
+    # not: digit separators (read as 10 and 13), non-ASCII digits, trailing blanks.
+    (["-N", "1_0"], "-N"), (["--eta", "1_3"], "--eta"), (["-N", "\u0661\u0660"], "-N"),
+    (["-t", "0.1 "], "-t"), (["--left", "1_0,0,1"], "--left"),
     (["-t", "nan"], "-t"), (["-t", "inf"], "-t"), (["-t", "-1"], "-t"), (["-d", "-1"], "-d"),
     (["-d", "0"], "-d"), (["-w", "inf"], "-w"), (["-w", "0"], "-w"), (["-s", "-0.1"], "-s"),
-    (["-h", "nan"], "-h"), (["-h", "0"], "-h"), (["-i", ""], "-i"), (["-i", "foo"], "-i"),
+    (["-h", "nan"], "-h"), (["-h", "0"], "-h"),
+    # 1 + 1e-300 == 1: the run would stall at t = 2 dt / epsilon, after 9e15 steps.
+    (["-h", "1e-300"], "-h"), (["-i", ""], "-i"), (["-i", "foo"], "-i"),
     (["-e", "gas"], "-e"), (["-m", "rk4"], "-m"), (["-k", "nope"], "-k"),
     (["-N", "9", "-N", "9"], "-N"), (["--nope"], "--nope"),
     (["-s", "0.9"], {"binary": "smoothing length", "sphpy": "-s"}),  # h <= L/2 = 0.5
     (["-w", "0.01", "-s", "0.1"], {"binary": "smoothing length", "sphpy": "-s"}),  # L/2 = 0.005
     (["--eta", "0"], {"binary": "eta", "sphpy": "--eta"}),
     (["--eta", "0.5"], {"binary": "eta", "sphpy": "--eta"}),  # below sigma w(0) = 2/3: C's check
+    # Above 3 N sigma w(0) = 400 for N = 200: no h solves h = eta m / rho; the mass
+    # rule's lattice sums (about 2 eta terms each) used to run for ever.
+    (["--eta", "1e20"], {"binary": "eta", "sphpy": "--eta"}),
     (["--gamma", "1"], {"binary": "gamma", "sphpy": "--gamma"}),  # gamma > 1
     (["--gamma", "x"], "--gamma"), (["--cs", "0"], {"binary": "cs", "sphpy": "--cs"}),
     (["--cfl", "-0.1"], {"binary": "cfl", "sphpy": "--cfl"}),
@@ -153,6 +162,45 @@ def test_order_changes_are_counted():
                                        eos="isothermal", smoothing_length=0.01, alpha=0.0)
     sim.step(dt=0.03)
     assert sim.order_changes == 1 and np.all(np.diff(sim.x) >= 0)
+
+
+def _restart_file_at(run_binary, tmp_path, t):
+    """A run's file whose header says it started at t (no energy log: the
+    time is the header's)."""
+    assert run_binary("-N", "30", "-t", "0.01", "-q", "-f", "a.tsv").returncode == 0
+    (tmp_path / "a.ev").unlink()
+    path = tmp_path / "a.tsv"
+    lines = path.read_text().split("\n")
+    path.write_text("\n".join([lines[0] + f"\tstart_time={t!r}"] + lines[1:]))
+    return path
+
+
+def test_binary_fixed_step_that_does_not_advance_t(run_binary, tmp_path):
+    # At t = 1e5 half the rounding unit of t is 7.3e-12 (2^-37): t + 1e-12 == t,
+    # and the run used to repeat that step for ever.
+    _restart_file_at(run_binary, tmp_path, 1e5)
+    result = run_binary("--restart", "a.tsv", "-h", "1e-12", "-t", "100000.02", "-q",
+                        "-f", "b.tsv", timeout=60)
+    assert result.returncode == 2 and "too small to go from" in result.stderr, result.stderr
+    assert len(result.stderr.splitlines()) == 1 and not (tmp_path / "b.tsv").exists()
+
+
+@pytest.mark.parametrize("engine", ["c", "python"])
+def test_step_that_does_not_advance_t(run_binary, tmp_path, engine):
+    path = _restart_file_at(run_binary, tmp_path, 1e5)
+    sim = sphpy.Simulation.from_tsv(path, timestep=1e-12, engine=engine)
+    with pytest.raises(InvalidParameterError, match="timestep.*too small|large enough"):
+        sim.run(sim.t + 0.01, output=tmp_path / "b.tsv")
+    assert not (tmp_path / "b.tsv").exists()
+    x = sim.x.copy()
+    with pytest.raises(TimestepError) as info:
+        sim.step(t_stop=sim.t + 0.01)
+    assert info.value.quantity == "dt" and info.value.value == 1e-12
+    np.testing.assert_array_equal(sim.x, x)  # refused before the step
+    # A step of one's own too.
+    sim = sphpy.Simulation.from_tsv(path, dt_min=0.0, engine=engine)
+    with pytest.raises(TimestepError, match="does not advance t"):
+        sim.step(dt=1e-13)
 
 
 def test_step_limit():
