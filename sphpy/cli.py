@@ -7,8 +7,9 @@
     sphpy sweep --out FILE.csv [--scheduler ADDR] [--workers N] NAME=V1,V2,... ...
 
 `run` takes the binary's options (short and long forms) and exits as the
-binary does: 0 done, 2 bad input or output file, 3 numerical failure (the
-output ends with the last good state), 130 interrupted.
+binary does: 0 done, 1 not enough memory for the particles, 2 bad input or
+output file, 3 numerical failure (the output ends with the last good state),
+130 interrupted.
 """
 
 import argparse
@@ -21,7 +22,8 @@ import sys
 import time
 import warnings
 
-from .errors import FormatError, InvalidParameterError, NumericalError, OutputError, SPHError
+from .errors import (EngineMemoryError, FormatError, InvalidParameterError, NumericalError,
+                     OutputError, SPHError)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -154,7 +156,7 @@ def _run_parser(sub):
 
     p.add_argument("-?", "--help", action="help", help="show this help")
     add("-f", "--file", required=True, metavar="FILE",
-        help="output TSV file (required); energy log beside it as FILE.ev")
+        help="output TSV file (required); energy log beside it, the extension replaced by .ev")
     add("-N", "--n", convert=_count, default=200, metavar="N", help="particles (200)")
     add("-s", "--smoothing-length", convert=_positive, metavar="H",
         help="fixed smoothing length (default: variable, h = eta m/rho)")
@@ -194,7 +196,7 @@ def _run_parser(sub):
              "state starts at its density; spacing: m = rho dx)")
     add("--restart", metavar="FILE",
         help="continue the run of FILE (a TSV output) from its last complete dump, with "
-             "its header's parameters unless options are given (not -N, -i, --mass, -T); "
+             "its header's parameters unless options are given (not -N, -i, --mass, --amplitude, -T, --left, --right, --x0); "
              "-t is then the end time (default: the file's own, start_time + duration), "
              "-d defaults to the file's; -f names the new output")
     add("--engine", convert=_one_of(ENGINES), default="c", metavar="ENGINE",
@@ -355,6 +357,9 @@ def _run(args):
     except NumericalError as error:
         print(f"sphpy run: {error}; the output ends with the last good state", file=sys.stderr)
         return 3
+    except EngineMemoryError as error:  # the binary's exit 1: refused before allocating
+        print(f"sphpy run: {error}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("sphpy run: interrupted" + ("" if args.perf else
                                           "; the output ends with the current state"),

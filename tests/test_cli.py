@@ -186,3 +186,14 @@ def test_sound_wave_options_as_the_binary(run_binary, tmp_path):
                               "--amplitude", "1e-3", "-f", "again.tsv"],
                              cwd=tmp_path, capture_output=True, text=True, timeout=120)
     assert refused.returncode == 2 and "--amplitude" in refused.stderr
+
+
+def test_too_many_particles_exit_as_the_binary(binary, tmp_path):
+    """N = 9e9 needs about 1.3 TB (144 bytes each): refused before anything is
+    allocated, exit 1 from both, one line, no file."""
+    args = ["-N", "9000000000", "-q"]
+    theirs = _run([str(binary)], tmp_path, *args, "-f", "b.tsv")
+    ours = _run(SPHPY, tmp_path, *args, "-f", "s.tsv")
+    assert theirs.returncode == ours.returncode == 1, ours.stderr
+    assert "physical memory" in ours.stderr and len(ours.stderr.splitlines()) == 1
+    assert _files(tmp_path) == []
