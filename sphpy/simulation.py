@@ -177,6 +177,30 @@ def _eta(eta, n, kernel, smoothing_length):
     return eta
 
 
+# What the numpy twin holds per particle at its peak, rounded up: measured
+# 1117 bytes (fixed alpha) and 1169 (cd10) as the growth of the peak resident
+# memory from N = 1e5 to 4e5 over the Sod set-up and two steps.
+TWIN_BYTES_PER_PARTICLE = 1300
+
+
+def _physical_memory():
+    """The machine's physical memory in bytes, or None if unknown."""
+    try:
+        return os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (AttributeError, OSError, ValueError):
+        return None
+
+
+def _twin_fits(n):
+    """Refuse, before anything is allocated, a twin of n particles that needs
+    more than the machine's physical memory (as the C engine refuses its own)."""
+    need, have = n * TWIN_BYTES_PER_PARTICLE, _physical_memory()
+    if have is not None and need > have:
+        raise EngineMemoryError(f"N = {n} needs {need / 1e9:.1f} GB ({TWIN_BYTES_PER_PARTICLE} "
+                                f"bytes per particle) for the numpy engine, more than this "
+                                f"machine's {have / 1e9:.1f} GB of physical memory")
+
+
 def _first(mask):
     return int(np.flatnonzero(mask)[0])
 
@@ -423,6 +447,7 @@ class Simulation:
             for key in ("max_steps", "max_order_changes"):
                 if engine_params.pop(key) is not None:
                     raise InvalidParameterError(f"{key} is not supported by engine='python'")
+            _twin_fits(params["n"])
             try:
                 mass, amplitude = engine_params.pop("mass"), engine_params.pop("amplitude")
                 # The riemann scene's states, to the twin only for it.

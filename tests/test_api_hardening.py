@@ -211,6 +211,13 @@ def test_more_than_the_machine_holds(run_binary, tmp_path):
     assert result.stderr.count("\n") == 1 and not (tmp_path / "o.tsv").exists()
 
 
+def test_the_twin_refuses_more_than_the_machine_holds():
+    # 1e9 particles of the twin's 1300 bytes are 1.3 TB; this machine has far
+    # less, so it is refused before numpy allocates anything.
+    with pytest.raises(EngineMemoryError, match="numpy engine.*physical memory"):
+        sphpy.Simulation("uniform", n=10**9, engine="python")
+
+
 def test_error_codes_come_from_the_library():
     from sphpy._libsph import lib
     assert InvalidParameterError.code == lib.GSL_EINVAL
