@@ -18,8 +18,9 @@ import numpy as np
 
 from . import exact
 from .errors import InvalidParameterError
+from .scene_studies import scene_solution
 from .simulation import Simulation, scene_defaults
-from .studies import WINDOW
+from .studies import WINDOW, fit_order
 
 # The report's scenes, compared as the accuracy targets compare them.
 _REPORT_SCENES = ("shock_tube", "colliding_streams")
@@ -43,29 +44,10 @@ class Convergence:
     window: tuple
 
 
-def scene_solution(sim):
-    """The solution of sim's scene at its particles and time; raises
-    InvalidParameterError if the scene has none (saying why)."""
-    p = sim.params
-    given = {k: p.get(k) for k in exact.PARAMETERS}
-    solution = exact.solution(p["scene"], sim.x, sim.t, **given)
-    if not solution:
-        raise InvalidParameterError(f"no solution to compare with: {solution.reason}")
-    return solution
-
-
-def density_error(sim, window=None, norm="l1"):
-    """The `norm` of sim.rho minus the solution's density over `window`
-    (lo, hi), by default the solution's own."""
-    solution = scene_solution(sim)
-    lo, hi = solution.window if window is None else window
-    return getattr(exact, norm)(sim.rho, solution.rho, exact.window(sim.x, lo, hi))
-
-
 def convergence(scene, ns, t=None, window=None, norm="l1", **params):
     """Run `scene` to time `t` for every N in `ns` (other parameters as for
     `Simulation`) and fit the order of the density error.  t: the scene's
-    end time unless given (0.2 for shock_tube); window: the solution's
+    end time unless given (0.2 for the report's scenes); window: the solution's
     (|x| < 0.4 L for the report's scenes) unless given."""
     if norm not in ("l1", "l2", "linf"):
         raise InvalidParameterError(f"invalid norm={norm!r}: must be l1, l2 or linf")
@@ -88,10 +70,12 @@ def convergence(scene, ns, t=None, window=None, norm="l1", **params):
         sim.run(t)
         times.append(time.perf_counter() - start)
         steps.append(sim.steps)
-        if window is None:
-            window = scene_solution(sim).window
-        errors.append(density_error(sim, window, norm))
+        solution = scene_solution(scene, sim)
+        if not solution:
+            raise InvalidParameterError(f"no solution to compare with: {solution.reason}")
+        window = solution.window if window is None else window
+        errors.append(getattr(exact, norm)(sim.rho, solution.rho, exact.window(sim.x, *window)))
     errors = np.array(errors)
-    order = -np.polyfit(np.log(ns), np.log(errors), 1)[0]
-    return Convergence(scene, ns, errors, np.array(times), np.array(steps), float(order), norm,
+    order, _ = fit_order(ns, errors)
+    return Convergence(scene, ns, errors, np.array(times), np.array(steps), order, norm,
                        float(t), tuple(window))

@@ -1056,6 +1056,9 @@ class Engine:
         if not math.isfinite(dt):
             raise TimestepError(f"{how} timestep is infinite at t={t0!r} and no t_stop bounds it",
                                 t=t0, particle=limiter, quantity="dt", value=dt)
+        if not clipped and t0 + dt == t0:  # below half the rounding unit of t: for ever
+            raise TimestepError(f"timestep dt = {dt!r} does not advance t = {t0!r} (it is "
+                                "below half the rounding unit of t)", t=t0, quantity="dt", value=dt)
 
         saved = self._save()
         stage_t = t0

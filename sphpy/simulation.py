@@ -21,7 +21,7 @@ import warnings
 import numpy as np
 
 from . import reference
-from .errors import EngineMemoryError, InvalidParameterError, SPHError, TimestepError
+from .errors import EngineMemoryError, InvalidParameterError, SPHError
 from .io import EnergyLogWriter, TsvWriter, energy_log_path, read_tsv, run_header
 
 def _names(registry, twin):
@@ -577,7 +577,7 @@ class Simulation:
             raise _bad("t_stop", t_stop, "a real number")
         if not t_stop > self.t:
             raise _bad("t_stop", t_stop, f"> t = {self.t!r}")
-        return _step(self._live, dt, t_stop)
+        return self._live.step(dt, t_stop)
 
     def density(self, from_scratch: bool = False, h0: float | None = None) -> None:
         """Recompute h, rho and P at the current positions (used for timing).
@@ -682,7 +682,7 @@ class Simulation:
                     if fixed is None:
                         # Adaptive: steps clipped so that t_dump is hit exactly.
                         while engine.t < t_dump:
-                            _step(engine, None, t_dump)
+                            engine.step(None, t_dump)
                     else:
                         # Fixed dt (docs/physics.md section 16): every step is
                         # dt; the dump follows the first step at or past its
@@ -690,8 +690,8 @@ class Simulation:
                         # `until` exactly.
                         last = k == len(times)
                         while engine.t < until and (last or not reaches(steps, k * interval)):
-                            _step(engine, until - engine.t if reaches(steps + 1, span) else fixed,
-                                  until)
+                            engine.step(until - engine.t if reaches(steps + 1, span) else fixed,
+                                        until)
                             steps += 1
                 finally:
                     if bar is not None:
@@ -712,26 +712,6 @@ def timestep_stalls(dt, t_start, t_end):
     refused before its first step (csrc/sph_sim.c sph_timestep_stalls)."""
     t_last = math.nextafter(t_end, t_start)  # a step from here is not clipped
     return t_end > t_start and (t_start + dt == t_start or t_last + dt == t_last)
-
-
-def _step(engine, dt, t_stop):
-    """engine.step(dt, t_stop); for the numpy twin, which has no such check, first
-    the C engine's refusal (csrc/sph_sim.c sph_sim_step) of a step that is not
-    clipped to t_stop and leaves t where it is, below half the rounding unit of t
-    (a fixed timestep of 1e-12 at t = 1e5), which a run would repeat for ever.
-    An adaptive step can stall only when dt_min allows it, and only then is its
-    dt computed here."""
-    t = engine.t
-    if isinstance(engine, reference.Engine):
-        size = dt if dt is not None else engine.timestep
-        if size is None and t + engine.dt_min == t:
-            size = engine.timestep_criterion()[0]
-            size = size if size >= engine.dt_min else None  # the twin's own failure
-        if size is not None and size < t_stop - t and t + size == t:
-            raise TimestepError(f"timestep dt = {size!r} does not advance t = {t!r} (it is "
-                                "below half the rounding unit of t)", t=t, quantity="dt",
-                                value=size)
-    return engine.step(dt, t_stop)
 
 
 def _restart_twin(engine, h, t, alpha):
