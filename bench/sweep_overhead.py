@@ -21,7 +21,7 @@ import time
 import warnings
 
 import sphpy
-from sphpy import sweeps
+from sphpy.studies import sweeps
 
 
 def bare(cells):

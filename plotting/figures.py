@@ -2,6 +2,6 @@
 """Make the figures: `python plotting/figures.py` is `sphpy figures` (sphpy/figures.py)."""
 import sys
 
-from sphpy.figures import main
+from sphpy.pictures.figures import main
 
 sys.exit(main(prog="figures.py"))

@@ -2,6 +2,6 @@
 """Plot an sphpy TSV file: `python plotting/plot.py FILE.tsv` is `sphpy plot FILE.tsv` (sphpy/plot.py)."""
 import sys
 
-from sphpy.plot import main
+from sphpy.pictures.plot import main
 
 sys.exit(main(prog="plot.py"))

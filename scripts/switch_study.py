@@ -9,15 +9,19 @@ best_configuration_search).  Run with one thread for timings:
 """
 import sys
 
-from sphpy import studies
-from sphpy.simulation import VISCOSITIES
+from sphpy.engine.simulation import VISCOSITIES
+from sphpy.studies.switches import (
+    best_configuration_search,
+    sod_switch_table,
+    sound_wave_damping,
+)
 
 
 def sod():
     # rk2 and leapfrog timed over 5 interleaved rounds; euler (cfl 0.05, 5x the steps)
     # once.
-    rows = studies.sod_switch_table(integrators=("rk2", "leapfrog"), rounds=5)
-    rows += studies.sod_switch_table(integrators=("euler",), rounds=1)
+    rows = sod_switch_table(integrators=("rk2", "leapfrog"), rounds=5)
+    rows += sod_switch_table(integrators=("euler",), rounds=1)
     print("Sod gamma 1.4, t = 0.2, cubic spline, eta 1.2, lattice masses (medians)")
     print(f"{'N':>5} {'integrator':>9} {'viscosity':>9} {'L1(rho)':>10} {'blip':>9} "
           f"{'wall s':>8} {'cpu s':>8} {'steps':>6}")
@@ -39,7 +43,7 @@ def wave():
     for integrator in ("rk2", "leapfrog"):
         fixed = None
         for viscosity in VISCOSITIES:
-            r = studies.sound_wave_damping(viscosity, integrator)
+            r = sound_wave_damping(viscosity, integrator)
             fixed = fixed or r["loss_per_period"]
             print(f"{integrator:>9} {viscosity:>6}: loss/period {r['loss_per_period']:.3e} "
                   f"(fixed / this {fixed / r['loss_per_period']:6.2f}), mean alpha "
@@ -48,7 +52,7 @@ def wave():
 
 
 def search():
-    result = studies.best_configuration_search()
+    result = best_configuration_search()
     print("search, stage 1 (leapfrog, N = 450), the best 12 of", len(result["first"]))
     for r in result["first"][:12]:
         print(f"{r['kernel']:>13} eta {r['eta']:.1f} {r['mass']:>8} {r['viscosity']:>6}: "

@@ -23,18 +23,15 @@ __all__ = ["Simulation", "scene_defaults", "convergence", "sweep", "read_tsv", "
 
 def __getattr__(name):
     if name == "Simulation":
-        from .simulation import Simulation
+        from .engine.simulation import Simulation
         return Simulation
     if name == "scene_defaults":
-        from .simulation import scene_defaults
+        from .engine.simulation import scene_defaults
         return scene_defaults
     if name == "sweep":
-        from .sweeps import sweep
+        from .studies.sweeps import sweep
         return sweep
     if name == "convergence":
-        from .convergence import convergence
-        # Importing the submodule bound the package's `convergence` to it:
-        # the function takes the name back, or a second call would fail.
-        globals()["convergence"] = convergence
+        from .studies.convergence import convergence
         return convergence
     raise AttributeError(f"module 'sphpy' has no attribute {name!r}")

@@ -145,7 +145,7 @@ _DUMPS_MAX = 1e8
 
 def _run_parser(sub):
     # The names Simulation accepts (imported here, not for `sphpy plot`).
-    from .simulation import (ENGINES, EOSES, INTEGRATORS, KERNELS, MASS_RULES, SCENES,
+    from .engine.simulation import (ENGINES, EOSES, INTEGRATORS, KERNELS, MASS_RULES, SCENES,
                              VISCOSITIES)
 
     p = sub.add_parser("run", add_help=False, help="run a simulation (the binary's options)")
@@ -278,7 +278,7 @@ _RESTART_OVERRIDES = {
 def _restart(args):
     """`run --restart FILE`, as the binary's (csrc/main.c restart)."""
     from .io import read_tsv
-    from .simulation import Simulation, header_dump_interval
+    from .engine.simulation import Simulation, header_dump_interval
 
     typed = getattr(args, "typed", {})
     for dest in ("n", "init", "mass", "amplitude", "left", "right", "x0"):
@@ -314,7 +314,7 @@ def _restart(args):
 
 
 def _run(args):
-    from .simulation import Simulation
+    from .engine.simulation import Simulation
 
     if args.restart is not None:
         try:
@@ -331,7 +331,7 @@ def _run(args):
             return 130
     # The scene's end time without -t, and then its end time / 100 without -d
     # (docs/physics.md 14.6; csrc/main.c parse).
-    from .simulation import scene_defaults, timestep_stalls
+    from .engine.simulation import scene_defaults, timestep_stalls
     typed = getattr(args, "typed", {})
     if "duration" not in typed:
         args.duration = scene_defaults(args.init)["end_time"]
@@ -409,7 +409,7 @@ def _perf_tests(args):
     STEM_sod_t0.tsv and its energy log STEM_sod_t0.ev, STEM being FILE without its
     extension (os.path.splitext, the rule of csrc/sph_output.c
     sph_output_stem).  The set-up warnings are not shown (nor by the binary)."""
-    from .simulation import Simulation, scene_defaults
+    from .engine.simulation import Simulation, scene_defaults
 
     width = scene_defaults(args.init)["width"] if args.width is None else args.width
     stem = os.path.splitext(args.file)[0]
@@ -446,13 +446,12 @@ def _perf_tests(args):
 
 
 # Commands whose arguments go unparsed to the main() of a module of the
-# package, sphpy.plot and sphpy.figures (imported only then: they import
-# matplotlib).
-SCRIPTS = {"plot": "plot a TSV file (sphpy.plot; --help for its options)",
-           "figures": "make the figures (sphpy.figures; --help for its options)",
-           "sweep": "a parameter sweep into a CSV table (sphpy.sweeps; --help for its options)"}
-#: The module of each script whose name is not the command's.
-MODULES = {"sweep": "sweeps"}
+# package (imported only then: the pictures import matplotlib).
+SCRIPTS = {"plot": "plot a TSV file (sphpy.pictures.plot; --help for its options)",
+           "figures": "make the figures (sphpy.pictures.figures; --help for its options)",
+           "sweep": "a parameter sweep into a CSV table (sphpy.studies.sweeps; --help for its options)"}
+#: The module that runs each script.
+MODULES = {"plot": "pictures.plot", "figures": "pictures.figures", "sweep": "studies.sweeps"}
 
 
 def _show_warning(message, category, filename, lineno, file=None, line=None):
@@ -473,7 +472,7 @@ def _parser():
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else list(argv)
     if argv and argv[0] in SCRIPTS:
-        module = MODULES.get(argv[0], argv[0])
+        module = MODULES[argv[0]]
         return importlib.import_module(f".{module}", __package__).main(argv[1:])
     args = _parser().parse_args(argv)
     with warnings.catch_warnings():

@@ -19,7 +19,7 @@ import pytest
 
 import sphpy
 import sphpy.reference
-import sphpy.simulation
+import sphpy.engine.simulation
 
 FIELDS = ("x", "v", "u", "m", "rho", "h", "P", "omega", "dvdt", "dudt")
 EOS_X_INTEGRATOR_X_H = list(itertools.product(("isothermal", "ideal"), ("euler", "rk2"),
@@ -240,7 +240,7 @@ def test_both_engines_hold_the_same_names():
     """The C registries (the one list the binary and Simulation take their
     names from) and the twin's own tables, written from docs/physics.md."""
     from sphpy import reference
-    from sphpy._engine import registry
+    from sphpy.engine.c_engine import registry
     assert registry("kernels") == tuple(reference.KERNELS) == KERNELS
     assert registry("integrators") == reference.INTEGRATORS
     assert registry("eoses") == reference.EOS_NAMES
@@ -283,7 +283,7 @@ def test_kernels_on_unequal_masses(kernel, state, h_mode):
 
 def test_both_engines_hold_the_same_boundaries():
     from sphpy import reference
-    from sphpy._engine import registry
+    from sphpy.engine.c_engine import registry
     assert registry("boundaries") == reference.BOUNDARIES
     assert all(sphpy.Simulation(s, n=18, engine="c").params["boundary"] ==
                reference.SCENE_BOUNDARY[s] for s in reference.SCENES)

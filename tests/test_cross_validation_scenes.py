@@ -10,14 +10,14 @@ import numpy as np
 import pytest
 
 import sphpy
-import sphpy.simulation
+import sphpy.engine.simulation
 from sphpy import reference
 from test_cross_validation import ONE_STEP, WHOLE_RUN, WHOLE_RUN_DERIVATIVES
 from test_cross_validation_switches import assert_agree
 
 # Until the C engine's scenes and switches are merged (branches `scenes`, `switches`).
 pytestmark = pytest.mark.skipif(
-    "riemann" not in sphpy.simulation.SCENES or not hasattr(sphpy.simulation, "VISCOSITIES"),
+    "riemann" not in sphpy.engine.simulation.SCENES or not hasattr(sphpy.engine.simulation, "VISCOSITIES"),
     reason="the C engine has no new scenes or no switches yet")
 
 NEW_SCENES = ("riemann", "toro1", "toro2", "toro3", "toro4", "toro5", "shu_osher",
@@ -34,7 +34,7 @@ def pair(scene, n=90, **kw):
 
 
 def test_both_engines_hold_the_same_scenes():
-    from sphpy._engine import registry
+    from sphpy.engine.c_engine import registry
     assert registry("scenes") == reference.SCENES
     assert registry("viscosities") == reference.VISCOSITIES
     assert all(sphpy.Simulation(s, n=18, width=reference.SCENE_DEFAULTS[s]["width"],

@@ -12,12 +12,12 @@ import numpy as np
 import pytest
 
 import sphpy
-import sphpy.simulation
+import sphpy.engine.simulation
 from test_cross_validation import (ARRAY_T_END, ONE_STEP, STATES, WHOLE_RUN,
                                    WHOLE_RUN_DERIVATIVES, seam_state)
 
 # Until the C engine's switches are merged (branch `switches`), Simulation takes no viscosity.
-pytestmark = pytest.mark.skipif(not hasattr(sphpy.simulation, "VISCOSITIES"),
+pytestmark = pytest.mark.skipif(not hasattr(sphpy.engine.simulation, "VISCOSITIES"),
                                 reason="Simulation has no viscosity switches yet")
 
 SWITCHES = ("mm97", "cd10")

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import sphpy
-from sphpy._engine import ffi, lib
+from sphpy.engine.c_engine import ffi, lib
 
 ENGINES = ["c", "python"]
 

@@ -19,6 +19,7 @@ import pytest
 
 from sphpy import exact
 from sphpy.errors import InvalidParameterError
+from sphpy.exact import ideal
 from sphpy.exact import colliding_streams, errors, interior, l1, l2, linf, riemann, sod, star_state, window
 
 from conftest import TORO
@@ -189,8 +190,8 @@ def test_pstar_converged_to_round_off():
         p = s["p_star"]
         cl = math.sqrt(gamma * left[2] / left[0])
         cr = math.sqrt(gamma * right[2] / right[0])
-        fl, dl = exact._f_K(p, left[0], left[2], cl, gamma)
-        fr, dr = exact._f_K(p, right[0], right[2], cr, gamma)
+        fl, dl = ideal._f_K(p, left[0], left[2], cl, gamma)
+        fr, dr = ideal._f_K(p, right[0], right[2], cr, gamma)
         step = (fl + fr + right[1] - left[1]) / (dl + dr)
         assert abs(step) <= exact.PSTAR_RTOL * p
 
@@ -722,7 +723,7 @@ def test_random_states_against_oracle(seed):
             continue
         po, uo = _oracle(left, right, g)
         if s.p_star == 0.0:  # p* below exact._P_TINY max(pL, pR), returned as 0
-            assert po < exact._P_TINY * max(left[2], right[2])
+            assert po < ideal._P_TINY * max(left[2], right[2])
             continue
         # Near vacuum p* is ill-conditioned: the round-off in f (eps times its
         # largest term) moves the root by that over p f'(p).  Allow 10 times
@@ -730,8 +731,8 @@ def test_random_states_against_oracle(seed):
         # 1300 wider-range cases, gamma down to 1.01: 0.11 of this bound).
         cl = math.sqrt(g * left[2] / left[0])
         cr = math.sqrt(g * right[2] / right[0])
-        fl, dl = exact._f_K(po, left[0], left[2], cl, g)
-        fr, dr = exact._f_K(po, right[0], right[2], cr, g)
+        fl, dl = ideal._f_K(po, left[0], left[2], cl, g)
+        fr, dr = ideal._f_K(po, right[0], right[2], cr, g)
         eps = np.finfo(float).eps
         cond = (abs(fl) + abs(fr) + abs(right[1] - left[1])) / (po * (dl + dr))
         assert s.p_star == pytest.approx(po, rel=1e-13 + 10 * eps * cond)

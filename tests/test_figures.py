@@ -1,4 +1,4 @@
-"""Tests of sphpy.figures and sphpy.studies (`sphpy figures`).
+"""Tests of sphpy.pictures.figures and sphpy.studies (`sphpy figures`).
 
 * `make_figures(tmp, quick=True)` writes every expected file, non-empty, in
   well under the two minutes the issue allows (about 10 s on 2 cores).
@@ -13,15 +13,35 @@ import json
 import math
 import os
 import subprocess
+import sys
 import time
 
 import numpy as np
 import pytest
 
 import sphpy
-from sphpy import figures, studies, sweep_figures, sweeps
+from sphpy.engine.simulation import INTEGRATORS, SCENES
 from sphpy.io import read_tsv
-from sphpy.simulation import SCENES
+from sphpy.pictures import figures, sweep_figures
+from sphpy.pictures.front import _front_line, _front_styles, fig_front
+from sphpy.pictures.stability import fig_atlas
+from sphpy.pictures.style import finish
+from sphpy.studies import sweeps
+from sphpy.studies.classification import (
+    CLASSES,
+    ENERGY_TOL,
+    FAILED,
+    OSCILLATING,
+    STABLE,
+    TV_TOL,
+    classify,
+    exact_state,
+    exact_valid,
+    stream_speed,
+)
+from sphpy.studies.runs import case, run_case, simulation
+from sphpy.studies.switches import STUDY_CFL
+from sphpy.studies.work_precision import pareto_front, varying_names
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -46,7 +66,6 @@ def _label_extents(fig):
 def quick(tmp_path_factory):
     out = tmp_path_factory.mktemp("figures")
     extents = {}
-    finish = figures._finish
 
     def recording_finish(fig, path, *args, **kwargs):
         written = finish(fig, path, *args, **kwargs)
@@ -55,7 +74,10 @@ def quick(tmp_path_factory):
 
     t0 = time.perf_counter()
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(figures, "_finish", recording_finish)
+        # every figure module frames its figures with style.finish (imported by name)
+        for name, module in list(sys.modules.items()):
+            if name.startswith("sphpy.pictures.") and getattr(module, "finish", None) is finish:
+                mp.setattr(module, "finish", recording_finish)
         written = figures.make_figures(str(out), quick=True, jobs=2)
     elapsed = time.perf_counter() - t0
     with open(out / figures.SUMMARY) as f:
@@ -110,22 +132,22 @@ def test_every_map_run_is_classified_without_crash(quick):
         runs = summary[study]["runs"]
         assert runs
         for r in runs:
-            assert r["status"] in studies.CLASSES   # no timeout, no crash
+            assert r["status"] in CLASSES   # no timeout, no crash
             # the kept state is never garbage: its errors are computed only when rho is finite
             assert math.isfinite(r["l1_rho"]), r
-            if r["status"] == studies.FAILED:
+            if r["status"] == FAILED:
                 assert r["failure"] in QUANTITIES, r   # a NumericalError's quantity
                 assert r["failure"] in r["message"]
     # the quick maps do contain failures (cfl = 2 fails for every integrator)
-    failed = [r for r in summary["stability_cfl"]["runs"] if r["status"] == studies.FAILED]
-    assert {r["integrator"] for r in failed} == set(studies.INTEGRATORS)
+    failed = [r for r in summary["stability_cfl"]["runs"] if r["status"] == FAILED]
+    assert {r["integrator"] for r in failed} == set(INTEGRATORS)
 
 
 def _failed_cases(summary):
     cases = []
     for study in ("stability_cfl", "stability_viscosity"):
         for r in summary[study]["runs"]:
-            if r["status"] == studies.FAILED:
+            if r["status"] == FAILED:
                 cases.append(r)
     return cases
 
@@ -136,9 +158,9 @@ def test_map_failures_raise_named_numerical_errors(quick):
     failed = _failed_cases(summary)
     assert len(failed) >= 10
     for r in failed:
-        c = studies.case(r["scene"], r["n"], integrator=r["integrator"], cfl=r["cfl"],
+        c = case(r["scene"], r["n"], integrator=r["integrator"], cfl=r["cfl"],
                          alpha=r["alpha"], beta=r["beta"], every_step=True, max_steps_factor=20)
-        sim = studies.simulation(c)
+        sim = simulation(c)
         with pytest.raises(sphpy.NumericalError) as info:
             while sim.t < c["until"]:
                 sim.step(t_stop=c["until"])
@@ -180,16 +202,16 @@ def test_binary_reports_a_map_failure(binary, tmp_path, integrator, cfl):
 
 
 def test_classify_rules():
-    base = dict(case=studies.case("shock_tube", 90), status="completed", order_changes=0,
+    base = dict(case=case("shock_tube", 90), status="completed", order_changes=0,
                 energy_error=0.0, tv_excess=0.0)
-    assert studies.classify(base) == (studies.STABLE, "")
-    assert studies.classify(dict(base, order_changes=3)) == (studies.OSCILLATING, "X")
-    assert studies.classify(dict(base, energy_error=2 * studies.ENERGY_TOL)) == (studies.OSCILLATING, "E")
-    assert studies.classify(dict(base, tv_excess=2 * studies.TV_TOL)) == (studies.OSCILLATING, "M")
-    iso = dict(base, case=studies.case("colliding_streams", 50, eos="isothermal"), energy_error=0.5)
-    assert studies.classify(iso) == (studies.STABLE, "")  # isothermal energy is not conserved
+    assert classify(base) == (STABLE, "")
+    assert classify(dict(base, order_changes=3)) == (OSCILLATING, "X")
+    assert classify(dict(base, energy_error=2 * ENERGY_TOL)) == (OSCILLATING, "E")
+    assert classify(dict(base, tv_excess=2 * TV_TOL)) == (OSCILLATING, "M")
+    iso = dict(base, case=case("colliding_streams", 50, eos="isothermal"), energy_error=0.5)
+    assert classify(iso) == (STABLE, "")  # isothermal energy is not conserved
     failed = dict(base, status="failed", error=dict(quantity="u"))
-    assert studies.classify(failed) == (studies.FAILED, "u")
+    assert classify(failed) == (FAILED, "u")
 
 
 @pytest.mark.parametrize("eos", ["ideal", "isothermal"])
@@ -197,28 +219,28 @@ def test_streams_exact_with_walls_conserves_mass(eos):
     """The exact streams in the box (shocks plus wall rarefactions) hold the
     initial mass L rho0 = 15, and agree with the infinite-streams solution
     away from the walls."""
-    c = studies.case("colliding_streams", 300, eos=eos)
-    assert studies.exact_valid(c, 1.0)
+    c = case("colliding_streams", 300, eos=eos)
+    assert exact_valid(c, 1.0)
     x = np.linspace(-7.5, 7.5, 300001)
-    ex = studies.exact_state(c, x, 1.0)
+    ex = exact_state(c, x, 1.0)
     mass = float(np.sum(0.5 * (ex["rho"][1:] + ex["rho"][:-1]) * np.diff(x)))
     assert abs(mass - 15.0) < 1e-3  # trapezoid error at the jumps: ~dx * jump = 5e-5 * 1.6 each
-    inf = sphpy.exact.colliding_streams(x, 1.0, 1.0, studies.stream_speed(c), 1.0,
+    inf = sphpy.exact.colliding_streams(x, 1.0, 1.0, stream_speed(c), 1.0,
                                         gamma=c["gamma"] if eos == "ideal" else None)
     far = np.abs(x) < 7.5 - inf.wall_signal_speed - 1e-9
     assert np.array_equal(ex["rho"][far], inf.rho[far])
     # at the wall the gas is at rest
-    assert abs(studies.exact_state(c, np.array([-7.5, 7.5]), 1.0)["v"]).max() < 1e-12
+    assert abs(exact_state(c, np.array([-7.5, 7.5]), 1.0)["v"]).max() < 1e-12
 
 
 def test_run_case_records_failure_and_finite_state():
-    c = studies.case("shock_tube", 90, integrator="euler", cfl=2.0, every_step=True, max_steps_factor=20)
-    r = studies.run_case(c)
+    c = case("shock_tube", 90, integrator="euler", cfl=2.0, every_step=True, max_steps_factor=20)
+    r = run_case(c)
     assert r["status"] == "failed" and r["error"]["cls"] == "NumericalError"
     assert r["error"]["quantity"] == "u" and 0 <= r["error"]["particle"] < 90
     assert r["state_finite"]
-    ok = studies.run_case(studies.case("shock_tube", 90, every_step=True))
-    assert ok["status"] == "completed" and studies.classify(ok)[0] == studies.STABLE
+    ok = run_case(case("shock_tube", 90, every_step=True))
+    assert ok["status"] == "completed" and classify(ok)[0] == STABLE
     assert ok["l1"] < 0.03  # the work-precision study's value at N = 90 is 0.016
     assert math.isfinite(ok["energy_error"]) and ok["energy_error"] < 1e-3
 
@@ -238,7 +260,7 @@ def _table(tmp_path, rows):
     return sweeps.read_table(path)
 
 
-def _point(integrator, n, wall, l1, status=studies.STABLE, **kw):
+def _point(integrator, n, wall, l1, status=STABLE, **kw):
     return dict(dict(scene="shock_tube", integrator=integrator, n=n, wall_time=wall, l1_rho=l1,
                      status=status), **kw)
 
@@ -249,27 +271,27 @@ def test_front_of_a_small_table(tmp_path):
         _point("leapfrog", 100, 0.006, 5.1e-3), _point("leapfrog", 200, 0.012, 2.4e-3),
         _point("leapfrog", 400, 0.030, 1.3e-3),
         # a failed run's error is its last good state's: never on the front, however cheap
-        _point("euler", 100, 0.001, 1e-4, studies.FAILED, failure="u"),
-        _point("euler", 200, 0.015, 3.0e-3, studies.OSCILLATING, flags="M")])
-    front = [(r["integrator"], r["n"]) for r in studies.pareto_front(rows)]
+        _point("euler", 100, 0.001, 1e-4, FAILED, failure="u"),
+        _point("euler", 200, 0.015, 3.0e-3, OSCILLATING, flags="M")])
+    front = [(r["integrator"], r["n"]) for r in pareto_front(rows)]
     assert front == [("leapfrog", 100), ("rk2", 100), ("leapfrog", 200), ("leapfrog", 400), ("rk2", 400)]
-    path, winners = figures.fig_front(str(tmp_path / "front.png"), rows, "a small front",
+    path, winners = fig_front(str(tmp_path / "front.png"), rows, "a small front",
                                       levels=(4e-3, 2.5e-3, 1.25e-3, 1e-3))
     assert {level: r and (r["integrator"], r["n"]) for level, r in winners.items()} == {
         4e-3: ("leapfrog", 200), 2.5e-3: ("leapfrog", 200), 1.25e-3: ("rk2", 400), 1e-3: None}
     assert open(path, "rb").read()[:8] == PNG_MAGIC
-    assert studies.varying_names(rows, exclude=("n",)) == ["integrator"]
+    assert varying_names(rows, exclude=("n",)) == ["integrator"]
 
 
 def test_atlas_of_a_small_table(tmp_path):
     rows = _table(tmp_path, [
-        _point("rk2", 100, 0.01, 1e-2), _point("rk2", 200, 0.02, 5e-3, studies.OSCILLATING, flags="X"),
-        _point("euler", 100, 0.01, 2e-2, studies.FAILED, failure="u"),
-        _point("euler", 200, 0.01, 2e-2, studies.FAILED, failure="dt"),
+        _point("rk2", 100, 0.01, 1e-2), _point("rk2", 200, 0.02, 5e-3, OSCILLATING, flags="X"),
+        _point("euler", 100, 0.01, 2e-2, FAILED, failure="u"),
+        _point("euler", 200, 0.01, 2e-2, FAILED, failure="dt"),
         dict(_point("rk2", 100, 0.01, 1e-2), scene="colliding_streams"),
         dict(_point("euler", 100, 60.0, "", sweeps.TIMEOUT_STATUS, failure="wall_time"),
              scene="colliding_streams")])
-    path, texts = figures.fig_atlas(str(tmp_path / "atlas.png"), rows, "a small atlas")
+    path, texts = fig_atlas(str(tmp_path / "atlas.png"), rows, "a small atlas")
     assert texts == {("scene=shock_tube", "integrator=rk2"): "X",
                      ("scene=shock_tube", "integrator=euler"): "dt u",
                      ("scene=colliding_streams", "integrator=rk2"): "",
@@ -285,12 +307,12 @@ def test_front_styles_each_parameter_by_its_channel(tmp_path):
         dict(_point("leapfrog", 200, 0.012, 2.4e-3), kernel="wendland_c2"),
         dict(_point("rk2", 100, 0.008, 4.0e-3), kernel="wendland_c2")])
     encode = dict(integrator="color", kernel="marker")
-    styles = figures._front_styles(rows, encode)
+    styles = _front_styles(rows, encode)
     assert styles == {"integrator": {"leapfrog": "C0", "rk2": "C1"},
                       "kernel": {"cubic_spline": "o", "wendland_c2": "s"}}
-    line = figures._front_line(rows[4], styles, encode, 0)
+    line = _front_line(rows[4], styles, encode, 0)
     assert (line["color"], line["marker"]) == ("C1", "s")
-    path, winners = figures.fig_front(str(tmp_path / "front.png"), rows, "styled", encode=encode,
+    path, winners = fig_front(str(tmp_path / "front.png"), rows, "styled", encode=encode,
                                       levels=(4e-3, 2.4e-3))
     assert {level: (r["integrator"], r["kernel"], r["n"]) for level, r in winners.items()} == {
         4e-3: ("rk2", "wendland_c2", 100), 2.4e-3: ("leapfrog", "wendland_c2", 200)}
@@ -300,12 +322,12 @@ def test_front_styles_each_parameter_by_its_channel(tmp_path):
 def test_atlas_in_panels_and_its_failure_list(tmp_path):
     rows = _table(tmp_path, [
         dict(_point("rk2", 100, 0.01, 1e-2), scene="sound_wave", cfl=0.25),
-        dict(_point("rk2", 100, 0.01, 1e-2, studies.FAILED, failure="dt"), scene="sound_wave", cfl=1.0),
-        dict(_point("euler", 100, 0.01, 1e-2, studies.OSCILLATING, flags="M"), scene="sound_wave", cfl=0.25),
-        dict(_point("euler", 100, 0.01, 1e-2, studies.FAILED, failure="order"), scene="sound_wave", cfl=1.0),
-        dict(_point("rk2", 100, 0.01, 1e-2, studies.FAILED, failure="u"), scene="noh", cfl=1.0),
-        dict(_point("rk2", 200, 0.01, 1e-2, studies.FAILED, failure="x"), scene="noh", cfl=1.0)])
-    path, texts = figures.fig_atlas(str(tmp_path / "atlas.png"), rows, "panels", panel_names=("integrator",))
+        dict(_point("rk2", 100, 0.01, 1e-2, FAILED, failure="dt"), scene="sound_wave", cfl=1.0),
+        dict(_point("euler", 100, 0.01, 1e-2, OSCILLATING, flags="M"), scene="sound_wave", cfl=0.25),
+        dict(_point("euler", 100, 0.01, 1e-2, FAILED, failure="order"), scene="sound_wave", cfl=1.0),
+        dict(_point("rk2", 100, 0.01, 1e-2, FAILED, failure="u"), scene="noh", cfl=1.0),
+        dict(_point("rk2", 200, 0.01, 1e-2, FAILED, failure="x"), scene="noh", cfl=1.0)])
+    path, texts = fig_atlas(str(tmp_path / "atlas.png"), rows, "panels", panel_names=("integrator",))
     assert texts == {("scene=sound_wave", "integrator=rk2, cfl=0.25"): "",
                      ("scene=sound_wave", "integrator=rk2, cfl=1.0"): "dt",
                      ("scene=sound_wave", "integrator=euler, cfl=0.25"): "M",
@@ -326,7 +348,7 @@ def test_front_and_atlas_grids():
     front = sweep_figures.front_cells()
     assert len(front) == 3 * 6 * 3 * 2 * len(sweep_figures.FRONT_NS)
     assert {(c["kernel"], c["eta"]) for c in front} == set(sweep_figures.RECOMMENDED_ETA.items())
-    assert {c["cfl"] for c in front if c["integrator"] == "euler"} == {studies.STUDY_CFL["euler"]}
+    assert {c["cfl"] for c in front if c["integrator"] == "euler"} == {STUDY_CFL["euler"]}
     atlas = sweep_figures.atlas_cells()
     assert {c["scene"] for c in atlas} == set(SCENES)
     assert len(atlas) == len(SCENES) * 3 * 3 * 2 * len(sweep_figures.ATLAS_CFLS) * 2 >= 1000

@@ -1,4 +1,4 @@
-"""Tests of sphpy.godunov, the MUSCL-Hancock/HLLC reference solver (docs/physics.md 17.7).
+"""Tests of sphpy.exact.godunov, the MUSCL-Hancock/HLLC reference solver (docs/physics.md 17.7).
 
 Measured on this machine (2 cores, other jobs running), L1(rho) against
 sphpy.exact.riemann on Toro's five tests (14.8, on [-0.5, 0.5], transmissive
@@ -22,7 +22,8 @@ import math
 import numpy as np
 import pytest
 
-from sphpy import exact, godunov
+from sphpy import exact
+from sphpy.exact import godunov
 from sphpy.errors import InvalidParameterError
 
 from conftest import TORO

@@ -624,7 +624,7 @@ ENERGY_PATHS = ["shock.tsv", "out/run", ".hidden", "d/.h", "a.ev", "d.x/f", "..a
 def test_energy_log_path_is_one_rule(path):
     """The twin's writer (sphpy.io) and the C engine's (sph_output_energy_path)
     derive the energy log's path by the same rule."""
-    from sphpy._engine import energy_log_path as c_rule
+    from sphpy.engine.c_engine import energy_log_path as c_rule
     assert sphpy.io.energy_log_path(path) == c_rule(path)
     assert sphpy.io.energy_log_path(path) != path
 

@@ -69,8 +69,8 @@ def test_import_sphpy_imports_no_matplotlib():
 
 @pytest.mark.parametrize("command, name", [("plot", "plot"), ("figures", "figures"), ("sweep", "sweeps")])
 def test_cli_dispatches_to_the_package(command, name, monkeypatch):
-    """`sphpy plot`, `sphpy figures` and `sphpy sweep` call sphpy.plot.main,
-    sphpy.figures.main and sphpy.sweeps.main, without touching sys.path (so
+    """`sphpy plot`, `sphpy figures` and `sphpy sweep` call sphpy.pictures.plot.main,
+    sphpy.pictures.figures.main and sphpy.studies.sweeps.main, without touching sys.path (so
     they work from an installed wheel)."""
     import importlib
 
@@ -103,7 +103,7 @@ def test_plot_through_the_command(tmp_path):
 
 @pytest.mark.parametrize("script, prog", [("plot", "plot.py"), ("figures", "figures.py")])
 def test_checkout_scripts_call_the_package(script, prog):
-    """plotting/plot.py and plotting/figures.py are thin scripts over sphpy.plot / sphpy.figures."""
+    """plotting/plot.py and plotting/figures.py are thin scripts over sphpy.pictures.plot / sphpy.pictures.figures."""
     path = ROOT / "plotting" / f"{script}.py"
     assert len(path.read_text().splitlines()) <= 10
     r = subprocess.run([sys.executable, str(path), "--help"], capture_output=True, text=True,

@@ -1,4 +1,4 @@
-"""Tests of sphpy.plot (`sphpy plot`, `python plotting/plot.py`) on small
+"""Tests of sphpy.pictures.plot (`sphpy plot`, `python plotting/plot.py`) on small
 synthetic files (no engine needed)."""
 
 import math
@@ -10,12 +10,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from sphpy import exact, plot
+from sphpy import exact
+from sphpy.pictures import plot
 from sphpy.errors import FormatError, InvalidParameterError
 from sphpy.io import EnergyLogWriter, TsvWriter, energy_log_path
 
 ROOT = Path(__file__).resolve().parents[1]
-PLOT_PY = ROOT / "plotting" / "plot.py"  # the checkout's script: sphpy.plot.main
+PLOT_PY = ROOT / "plotting" / "plot.py"  # the checkout's script: sphpy.pictures.plot.main
 
 SCENES = ["shock_tube", "colliding_streams", "uniform"]
 EOSES = ["ideal", "isothermal"]
@@ -345,7 +346,7 @@ def test_command_line_states(tmp_path, command):
 
 
 def test_an_animation_of_a_reference_scene_makes_one_godunov_run(tmp_path, monkeypatch):
-    from sphpy import godunov
+    from sphpy.exact import godunov
 
     calls = []
     real = godunov.snapshots

@@ -25,7 +25,8 @@ resolution studies are marked slow.
 import numpy as np
 import pytest
 
-from sphpy import exact, godunov
+from sphpy import exact
+from sphpy.exact import godunov
 from sphpy.errors import InvalidParameterError
 
 

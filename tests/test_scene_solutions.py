@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from sphpy import exact
+from sphpy.exact import scenes as exact_scenes
 from sphpy.errors import InvalidParameterError
 
 PHYSICS = (Path(__file__).resolve().parents[1] / "docs" / "physics.md").read_text()
@@ -81,7 +82,7 @@ def test_riemann_and_custom_take_given_states():
 def test_isothermal_riemann_scenes_use_the_isothermal_solver(scene):
     x = np.linspace(-0.5, 0.5, 51)
     s = exact.solution(scene, x, 0.1, eos="isothermal", cs=0.7)
-    left, right, x0 = exact._riemann_states(scene, exact.SCENES[scene], {}, 5 / 3)
+    left, right, x0 = exact_scenes._riemann_states(scene, exact.SCENES[scene], {}, 5 / 3)
     e = exact.isothermal_riemann(x, 0.1, left[:2], right[:2], 0.7, x0=x0)
     assert np.array_equal(s.rho, e.rho) and np.allclose(s.P, 0.49 * e.rho, rtol=1e-15, atol=0)  # 0.7**2 vs 0.49: 1 ulp
     assert s.u is None  # isothermal: u is carried by each particle, not a function of x

@@ -1,4 +1,4 @@
-"""The studies of sphpy.scene_studies (issues 11 and 13, "What it must show"):
+"""The studies of sphpy.studies.scenes (issues 11 and 13, "What it must show"):
 the sound wave's convergence order, shu_osher and blast_wave against their
 Godunov references, the switches' peak alpha at strong shocks, and total
 momentum in periodic boxes.  (The Riemann scenes' and Noh's L1 at two N are
@@ -34,7 +34,7 @@ import pytest
 
 import sphpy
 from sphpy import exact
-from sphpy.scene_studies import (colliding_streams_states, scene_error, shock_peak_alpha,
+from sphpy.studies.scenes import (colliding_streams_states, scene_error, shock_peak_alpha,
                                  sound_wave_convergence)
 
 

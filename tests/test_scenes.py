@@ -12,7 +12,7 @@ import pytest
 
 import sphpy
 from sphpy import exact
-from sphpy.simulation import SCENES, Simulation, scene_defaults
+from sphpy.engine.simulation import SCENES, Simulation, scene_defaults
 
 G53 = 5 / 3
 

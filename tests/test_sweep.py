@@ -15,7 +15,8 @@ import time
 import pytest
 
 import sphpy
-from sphpy import studies, sweeps
+from sphpy.studies import sweeps
+from sphpy.studies.classification import FAILED, OSCILLATING, STABLE
 
 #: A cheap cell: Sod, ideal gas, to t = 0.2 (a few ms at N <= 180).
 SOD = dict(scene="shock_tube", eos="ideal", until=0.2)
@@ -54,11 +55,11 @@ def test_table_columns_and_a_failing_cell(tmp_path):
     assert header == ["n", "integrator", "scene", "eos", "until", "cfl"] + list(sweeps.RESULTS)
     assert len(rows) == 3
     ok, failed = rows[0], rows[2]
-    assert ok["status"] == studies.OSCILLATING and ok["flags"] == "M"   # euler's ringing (stability map)
+    assert ok["status"] == OSCILLATING and ok["flags"] == "M"   # euler's ringing (stability map)
     assert 0 < ok["l1_rho"] < 0.05 and ok["steps"] > 0 and ok["t"] == 0.2
     for name in ("l2_rho", "linf_rho", "l1_v", "l1_P", "energy_error", "momentum_error"):
         assert ok[name] >= 0, name
-    assert failed["cfl"] == 2.0 and failed["status"] == studies.FAILED
+    assert failed["cfl"] == 2.0 and failed["status"] == FAILED
     assert failed["failure"] == "u" and "negative internal energy" in failed["message"]
     assert failed["t"] < 0.2
 
@@ -71,7 +72,7 @@ def test_a_cell_past_its_time_limit_is_a_timeout_row(tmp_path):
     assert time.perf_counter() - t0 < 20   # the worker start (~0.5 s) and 1 s, not the run
     big, small = rows
     assert big["status"] == sweeps.TIMEOUT_STATUS and big["failure"] == "wall_time"
-    assert small["status"] == studies.STABLE   # the next cell runs in a fresh process
+    assert small["status"] == STABLE   # the next cell runs in a fresh process
 
 
 def test_partial_last_line_is_dropped_and_done_cells_skipped(tmp_path):
@@ -122,7 +123,9 @@ def test_cli_refuses_bad_input(tmp_path, capsys):
 
 @pytest.fixture(scope="module")
 def cluster():
-    from dask import distributed  # the `dask` extra, installed for the tests (bootstrap.sh)
+    from dask import (
+        distributed,  # the `dask` extra, installed for the tests (bootstrap.sh)
+    )
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   host="127.0.0.1", dashboard_address=None) as c:
         with distributed.Client(c) as client:
@@ -160,7 +163,7 @@ def test_sweep_survives_a_killed_dask_worker(tmp_path, cluster):
     print(f"Dask worker killed after {killed[0]} of 12 rows; {len(sweeps.read_table(out))} rows in the end")
     counts = _counts(out, ("scene", "eos", "until", "n", "integrator", "cfl"))
     assert len(counts) == 12 and set(counts.values()) == {1}
-    assert all(r["status"] == studies.STABLE for r in rows)
+    assert all(r["status"] == STABLE for r in rows)
 
 
 def test_errors_only_where_the_exact_solution_holds():
@@ -168,7 +171,7 @@ def test_errors_only_where_the_exact_solution_holds():
     inside, after = (sweeps.run_cell(dict(SOD, n=90, until=t)) for t in (0.2, 0.4))
     assert 0 < inside["l1_rho"] < 0.05
     assert all(math.isnan(after[k]) for k in ("l1_rho", "l2_rho", "linf_rho", "l1_v", "l1_P", "tv_excess"))
-    assert after["status"] == studies.STABLE   # classified by the checks that need no exact solution
+    assert after["status"] == STABLE   # classified by the checks that need no exact solution
     # the isothermal shock tube is compared with the isothermal Riemann solver (physics.md 17.5):
     # measured 0.0218 at N = 90, below the same bound as the ideal gas's
     assert 0 < sweeps.run_cell(dict(scene="shock_tube", n=90, until=0.2))["l1_rho"] < 0.05
@@ -185,7 +188,7 @@ def test_one_sweep_at_a_time_per_table(tmp_path):
 
 def test_a_cell_whose_process_dies_is_a_failed_row():
     runner = sweeps._Runner(sweeps._Runners())
-    assert runner.run(dict(SOD, n=45), 60)["status"] == studies.STABLE   # the child is up
+    assert runner.run(dict(SOD, n=45), 60)["status"] == STABLE   # the child is up
     answer = []
     worker = threading.Thread(target=lambda: answer.append(runner.run(dict(SOD, n=1_000_000, until=1.0), 60)))
     worker.start()
@@ -193,7 +196,7 @@ def test_a_cell_whose_process_dies_is_a_failed_row():
     os.kill(runner.proc.pid, signal.SIGKILL)   # as a crash in C would end it
     worker.join(30)
     row, = answer
-    assert row["status"] == studies.FAILED and row["failure"] == "process"
+    assert row["status"] == FAILED and row["failure"] == "process"
     assert "exit status -9" in row["message"]
     assert runner.proc is None
 
@@ -206,4 +209,4 @@ def test_dask_in_this_process_after_a_local_sweep(tmp_path):
     with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False,
                                   dashboard_address=":0") as c, distributed.Client(c) as client:
         rows = sphpy.sweep(str(tmp_path / "dask.csv"), scheduler=client, n=[45, 90], **SOD)
-    assert [r["status"] for r in rows] == [studies.STABLE, studies.STABLE]
+    assert [r["status"] for r in rows] == [STABLE, STABLE]

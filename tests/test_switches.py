@@ -15,7 +15,7 @@ import sphpy
 from sphpy import exact
 from sphpy.errors import InvalidParameterError, NumericalError
 from sphpy.io import TsvWriter
-from sphpy.simulation import VISCOSITIES
+from sphpy.engine.simulation import VISCOSITIES
 from test_robustness import assert_same_bits_on_1_and_2_threads
 
 SWITCHES = ("mm97", "cd10")
@@ -96,7 +96,7 @@ def test_switch_fields_are_live_views(viscosity):
 def test_switch_memory():
     """`fixed` stores nothing per particle for alpha: the library's 144 bytes
     per particle (issue 14 allows 150); a switch adds its six arrays (48 B)."""
-    import sphpy._engine as engine
+    import sphpy.engine.c_engine as engine
     lib, ffi = engine.lib, engine.ffi
     per = {}
     for viscosity in VISCOSITIES:
@@ -404,12 +404,12 @@ def test_threads_give_bit_identical_results_with_cd10(tmp_path):
 @pytest.mark.parametrize("integrator", ["rk2", "leapfrog"])
 def test_a_switch_damps_the_sound_wave_less(integrator):
     """Issue 13: N = 128, A = 1e-4, beta 2, alpha_max 1, ideal gas; the v
-    amplitude lost per period (periods 3 to 8, sphpy.studies.sound_wave_damping)
+    amplitude lost per period (periods 3 to 8, sphpy.studies.switches.sound_wave_damping)
     is at least 5 times smaller with a switch than with fixed alpha.  Measured:
     rk2 4.06e-2 (fixed), 4.26e-3 (mm97), 4.38e-3 (cd10): 9.5 and 9.3 times;
     leapfrog 4.09e-2, 4.86e-3, 4.85e-3: 8.4 times; alpha has decayed to
     alpha_min (mean 0.1000) by period 3."""
-    from sphpy.studies import sound_wave_damping
+    from sphpy.studies.switches import sound_wave_damping
     fixed = sound_wave_damping("fixed", integrator)["loss_per_period"]
     assert 0.03 < fixed < 0.05  # measured 4.06e-2 (rk2), 4.09e-2 (leapfrog): the test sees damping
     for viscosity in SWITCHES:

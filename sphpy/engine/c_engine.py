@@ -11,8 +11,8 @@ import math
 
 import numpy as np
 
-from . import errors
-from ._libsph import ffi, lib
+from .. import errors
+from .._libsph import ffi, lib
 
 lib.sph_error_gsl_handler_off()
 

@@ -20,15 +20,15 @@ import warnings
 
 import numpy as np
 
-from . import reference
-from .errors import EngineMemoryError, InvalidParameterError, SPHError
-from .io import EnergyLogWriter, TsvWriter, energy_log_path, read_tsv, run_header
+from .. import reference
+from ..errors import EngineMemoryError, InvalidParameterError, SPHError
+from ..io import EnergyLogWriter, TsvWriter, energy_log_path, read_tsv, run_header
 
 def _names(registry, twin):
     """A registry's names: the C engine's (its registry is the one list),
     or, without the compiled engine, the twin's own table."""
     try:
-        from ._engine import registry as c_registry
+        from .c_engine import registry as c_registry
     except ImportError:
         return tuple(twin)
     return c_registry(registry)
@@ -53,7 +53,7 @@ def scene_defaults(name: str) -> dict:
     engine from the twin's."""
     _choice("scene", name, SCENES)
     try:
-        from ._engine import scene_defaults as c_defaults
+        from .c_engine import scene_defaults as c_defaults
     except ImportError:
         return dict(reference.SCENE_DEFAULTS[name])
     return c_defaults(name)
@@ -64,7 +64,7 @@ def _scene_states(name):
     (riemann: Sod's), or None for the others; without the compiled engine the
     twin's (None: it takes its own defaults)."""
     try:
-        from ._engine import scene_states
+        from .c_engine import scene_states
     except ImportError:
         return (None, None, None) if name == "riemann" else None
     return scene_states(name)
@@ -432,7 +432,7 @@ class Simulation:
         self._params = params
         engine_params = {k: v for k, v in params.items() if k not in ("engine", "n", "width")}
         if params["engine"] == "c":
-            from ._engine import Engine
+            from .c_engine import Engine
             if restart is not None:
                 self._engine = Engine(arrays["x"], arrays["v"], arrays["u"], arrays["m"],
                                       params["width"], scene=self.scene, restart=restart,

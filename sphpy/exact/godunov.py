@@ -54,7 +54,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import InvalidParameterError, NumericalError
+from ..errors import InvalidParameterError, NumericalError
 
 __all__ = ["GodunovSolution", "cell_centres", "solve", "snapshots", "CFL", "ENDS", "LIMITERS"]
 

@@ -43,8 +43,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._waves import WavePositions, sample_points
-from .errors import InvalidParameterError, NumericalError
+from ..errors import InvalidParameterError, NumericalError
+from .sampling import WavePositions, sample_points
 
 __all__ = ["IsothermalRiemannSolution", "isothermal_riemann", "isothermal_star_state"]
 

@@ -1,10 +1,24 @@
-"""What the Riemann solutions (sphpy.exact, sphpy.exact_isothermal) say of their waves alike."""
+"""What the exact solutions share: a solution sampled at positions x and time t (`Profiles`), the
+checked arguments of a Riemann solution's sampling and its waves' positions (`WavePositions`)."""
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import InvalidParameterError
+from ..errors import InvalidParameterError
+
+
+@dataclass(frozen=True)
+class Profiles:
+    """A solution sampled at positions x, time t: the arrays rho, v, P, u (x's shape)."""
+
+    x: np.ndarray
+    t: float
+    rho: np.ndarray
+    v: np.ndarray
+    P: np.ndarray
+    u: np.ndarray
 
 
 def sample_points(x, t, x0):

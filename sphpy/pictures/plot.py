@@ -47,9 +47,9 @@ from matplotlib.animation import PillowWriter
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from . import exact
-from .errors import InvalidParameterError, SPHError
-from .io import TsvData, read_tsv
+from .. import exact
+from ..errors import InvalidParameterError, SPHError
+from ..io import TsvData, read_tsv
 
 __all__ = ["plot_file", "animate_file", "make_figure", "exact_profiles", "energy_series", "main"]
 

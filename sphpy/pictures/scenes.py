@@ -25,10 +25,11 @@ import warnings
 
 import numpy as np
 
-from . import exact, studies
-from .figures import EXACT, SPH, _figure, _finish
-from .scene_studies import scene_error, sound_wave_convergence
-from .simulation import Simulation
+from .. import exact
+from ..engine.simulation import Simulation
+from ..studies.scenes import scene_error, sound_wave_convergence
+from ..studies.switches import wave_amplitude
+from .style import EXACT, SPH, blank_figure, finish
 
 FIGURES = ("sound_wave_order.png", "scenes.png", "switches.png")
 
@@ -45,7 +46,7 @@ SWITCH_STYLES = {"fixed": dict(color="k"), "mm97": dict(color="C0"), "cd10": dic
 
 
 def fig_sound_wave_order(path, studies_):
-    fig = _figure(7, 4.8)
+    fig = blank_figure(7, 4.8)
     ax = fig.add_subplot(1, 1, 1)
     for (integrator, amplitude, style), study in zip(SOUND_WAVE_SERIES, studies_):
         ns = [r["n"] for r in study["rows"]]
@@ -57,7 +58,7 @@ def fig_sound_wave_order(path, studies_):
     ax.set_xlabel("N")
     ax.set_ylabel(r"L1 of $v - v_{\rm linear}$ over $A c$")
     ax.legend(fontsize=8)
-    return _finish(fig, path,
+    return finish(fig, path,
                    "Sound wave after one period, ideal gas, periodic, L = 1, "
                    r"$\alpha = \beta = \alpha_u = 0$, cfl 0.25, eta 1.3",
                    "At A = 1e-4 the error floors at N = 512 at the wave's second harmonic "
@@ -84,7 +85,7 @@ def _scene_panel(ax, r):
 def fig_scenes(path, runs, n, cells):
     cols = 4
     rows = math.ceil(len(runs) / cols)
-    fig = _figure(13, 2.5 * rows + 1)
+    fig = blank_figure(13, 2.5 * rows + 1)
     for k, r in enumerate(runs):
         ax = fig.add_subplot(rows, cols, k + 1)
         if r.get("solution") is None:
@@ -95,7 +96,7 @@ def fig_scenes(path, runs, n, cells):
             ax.tick_params(labelsize=7)
             continue
         _scene_panel(ax, r)
-    return _finish(fig, path,
+    return finish(fig, path,
                    f"Every scene with its defaults (rk2, alpha 1, beta 2, alpha_u 1, cfl 0.25, eta 1.3), "
                    f"N = {n}: SPH (dots) against its solution (thick line)",
                    "Shaded: the window in which L1 is taken (sphpy.exact.solution). shock_tube and "
@@ -133,20 +134,20 @@ def sod_alpha_profiles(n=450):
 
 
 def sound_wave_amplitudes(viscosity, periods=8, samples=4, n=128, amplitude=1e-4):
-    """The v amplitude (`studies.wave_amplitude`) of the ideal-gas wave, samples per period."""
+    """The v amplitude (`wave_amplitude`) of the ideal-gas wave, samples per period."""
     sim = Simulation("sound_wave", n=n, eos="ideal", viscosity=viscosity, alpha=1.0, beta=2.0,
                      amplitude=amplitude)
     period = sim.width / math.sqrt(sim.params["gamma"])
-    times, amps = [0.0], [studies.wave_amplitude(sim.x, sim.v, sim.width)]
+    times, amps = [0.0], [wave_amplitude(sim.x, sim.v, sim.width)]
     for k in range(1, periods * samples + 1):
         sim.run(k * period / samples, progress=False)
         times.append(sim.t / period)
-        amps.append(studies.wave_amplitude(sim.x, sim.v, sim.width))
+        amps.append(wave_amplitude(sim.x, sim.v, sim.width))
     return np.array(times), np.array(amps) / amps[0]
 
 
 def fig_switches(path, profiles, waves):
-    fig = _figure(13, 4.4)
+    fig = blank_figure(13, 4.4)
     ax_rho, ax_alpha, ax_wave = (fig.add_subplot(1, 3, k) for k in (1, 2, 3))
     s = exact.sod(np.linspace(-0.5, 0.5, 2001), 0.2, 1.4)
     ax_rho.plot(s.x, s.rho, **EXACT)
@@ -163,7 +164,7 @@ def fig_switches(path, profiles, waves):
                 title="sound wave, N = 128, A = 1e-4, ideal gas")
     for ax in (ax_rho, ax_alpha, ax_wave):
         ax.legend(fontsize=8)
-    return _finish(fig, path, "The viscosity switches (docs/physics.md 7.3, 7.4): alpha at a shock and on "
+    return finish(fig, path, "The viscosity switches (docs/physics.md 7.3, 7.4): alpha at a shock and on "
                    "a smooth wave (rk2, beta 2, alpha_u 1, cfl 0.25)",
                    "A switch starts at alpha_max and decays toward alpha_min (0.1) away from compression; "
                    "under a switch the wave loses 8-10 times less amplitude per period than under fixed alpha = 1 "

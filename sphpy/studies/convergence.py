@@ -16,11 +16,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import exact
-from .errors import InvalidParameterError
-from .scene_studies import scene_solution
-from .simulation import Simulation, scene_defaults
-from .studies import WINDOW, fit_order
+from .. import exact
+from ..engine.simulation import Simulation, scene_defaults
+from ..errors import InvalidParameterError
+from .classification import WINDOW
+from .runs import fit_order
+from .scenes import scene_solution
 
 # The report's scenes, compared as the accuracy targets compare them.
 _REPORT_SCENES = ("shock_tube", "colliding_streams")

@@ -24,10 +24,10 @@ import warnings
 
 import numpy as np
 
-from . import exact
-from .io import TsvWriter, read_tsv
-from .simulation import Simulation, scene_defaults
-from .studies import fit_order
+from .. import exact
+from ..engine.simulation import Simulation, scene_defaults
+from ..io import TsvWriter, read_tsv
+from .runs import fit_order
 
 #: The sound wave's gas (ideal, rho0 = P0 = 1: c = sqrt(gamma)).
 SOUND_WAVE_EOS = "ideal"

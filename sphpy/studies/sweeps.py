@@ -16,7 +16,7 @@ construction and run, steps, end time reached, the L1/L2/Linf errors of rho
 and the L1 of v and P against the exact solution where the scene has one,
 the largest relative energy error over the steps, the momentum drift, order
 changes and excess total variation) and the stability class `status` by the
-stability maps' rules (`sphpy.studies.classify`): stable, oscillating (the
+stability maps' rules (`sphpy.studies.classification.classify`): stable, oscillating (the
 rules that fired in `flags`), failed (`failure` the failing quantity,
 `message` the engine's) or timeout.
 
@@ -56,9 +56,11 @@ from multiprocessing.connection import Connection
 
 import numpy as np
 
-import sphpy
-from sphpy import studies
-from sphpy.simulation import Simulation, scene_defaults
+from ..engine.simulation import Simulation, scene_defaults
+from ..errors import NumericalError
+from ..exact import norms
+from ..exact import scenes as exact_scenes
+from . import classification
 
 __all__ = ["sweep", "run_cell", "read_table", "cell_key", "grid_cells", "RESULTS", "TIMEOUT", "main"]
 
@@ -67,7 +69,7 @@ RESULTS = ("wall_time", "steps", "t", "l1_rho", "l2_rho", "linf_rho", "l1_v", "l
            "energy_error", "momentum_error", "order_changes", "tv_excess",
            "status", "flags", "failure", "message")
 TIMEOUT_STATUS = "timeout"
-STATUSES = studies.CLASSES + (TIMEOUT_STATUS,)
+STATUSES = classification.CLASSES + (TIMEOUT_STATUS,)
 #: Default time limit of one cell in seconds: generous (the largest cells of
 #: the figures take about a minute); a smaller one is a sweep's own choice.
 TIMEOUT = 3600.0
@@ -165,15 +167,15 @@ def _solution(scene, x, t, params):
     without one.  The report's scenes, shock_tube and colliding_streams, are
     compared where the accuracy targets and the stability maps compare them,
     |x| < WINDOW L, and only while their solution in the box holds
-    (`studies.exact_valid`: Sod until its waves reach the walls)."""
-    given = {k: params.get(k) for k in sphpy.exact.PARAMETERS}
-    solution = sphpy.exact.solution(scene, x, t, **given)
+    (`classification.exact_valid`: Sod until its waves reach the walls)."""
+    given = {k: params.get(k) for k in exact_scenes.PARAMETERS}
+    solution = exact_scenes.solution(scene, x, t, **given)
     if not solution:
         return None
     if scene in ("shock_tube", "colliding_streams"):
-        if not studies.exact_valid(dict(params, scene=scene), t):
+        if not classification.exact_valid(dict(params, scene=scene), t):
             return None
-        half = studies.WINDOW * params["width"]
+        half = classification.WINDOW * params["width"]
         return _Solution(solution.rho, solution.v, solution.P, (-half, half))
     return _Solution(solution.rho, solution.v, solution.P, solution.window)
 
@@ -202,7 +204,7 @@ def run_cell(cell):
             warnings.simplefilter("ignore", UserWarning)
             sim = Simulation(**_simulation_kwargs(cell))
     except Exception as e:  # a rejected parameter (or a bug): the cell's failure
-        row.update(wall_time=time.perf_counter() - t0, status=studies.FAILED,
+        row.update(wall_time=time.perf_counter() - t0, status=classification.FAILED,
                    failure=getattr(e, "quantity", None) or type(e).__name__, message=str(e))
         return row
     e0, p0 = sim.energy()[2], sim.momentum()
@@ -215,7 +217,7 @@ def run_cell(cell):
             sim.step(t_stop=until)
             energy_error = max(energy_error, abs(sim.energy()[2] - e0) / e_scale)
             momentum_error = max(momentum_error, abs(sim.momentum() - p0) / p_scale)
-    except sphpy.NumericalError as e:
+    except NumericalError as e:
         error = dict(quantity=e.quantity, message=str(e))
     except Exception as e:  # a bug: recorded as the cell's failure, named by its class
         error = dict(quantity=type(e).__name__, message=str(e))
@@ -225,18 +227,18 @@ def run_cell(cell):
     x, rho = np.array(sim.x), np.array(sim.rho)
     exact = _solution(scene, x, sim.t, sim.params) if np.all(np.isfinite(rho)) else None
     if exact is not None:
-        mask = sphpy.exact.window(x, *exact.window)
+        mask = norms.window(x, *exact.window)
         ex = dict(rho=exact.rho, v=exact.v, P=exact.P)
         got = dict(rho=rho, v=np.array(sim.v), P=np.array(sim.P))
-        row.update(l1_rho=sphpy.exact.l1(rho, ex["rho"], mask), l2_rho=sphpy.exact.l2(rho, ex["rho"], mask),
-                   linf_rho=sphpy.exact.linf(rho, ex["rho"], mask),
-                   l1_v=sphpy.exact.l1(got["v"], ex["v"], mask), l1_P=sphpy.exact.l1(got["P"], ex["P"], mask),
-                   tv_excess=studies.excess_tv(rho[mask], ex["rho"][mask]))
+        row.update(l1_rho=norms.l1(rho, ex["rho"], mask), l2_rho=norms.l2(rho, ex["rho"], mask),
+                   linf_rho=norms.linf(rho, ex["rho"], mask),
+                   l1_v=norms.l1(got["v"], ex["v"], mask), l1_P=norms.l1(got["P"], ex["P"], mask),
+                   tv_excess=classification.excess_tv(rho[mask], ex["rho"][mask]))
     run = dict(status="failed" if error else "completed", error=error, order_changes=sim.order_changes,
                energy_error=energy_error, case=dict(eos=sim.params["eos"]))
     if math.isfinite(row["tv_excess"]):
         run["tv_excess"] = row["tv_excess"]
-    cls, flags = studies.classify(run)
+    cls, flags = classification.classify(run)
     row["status"] = cls
     if error:
         row.update(failure=flags, message=error["message"])
@@ -293,7 +295,7 @@ class _Runner:
         to_child, from_parent = os.pipe()
         to_parent, from_child = os.pipe()
         env = dict(os.environ, OMP_NUM_THREADS="1")
-        code = f"from sphpy.sweeps import _serve; _serve({to_child}, {from_child})"
+        code = f"from sphpy.studies.sweeps import _serve; _serve({to_child}, {from_child})"
         with self.owner.lock:  # a stopped sweep starts no process (_Runners.close)
             if self.owner.closed:
                 raise _Stopped()
@@ -317,7 +319,7 @@ class _Runner:
             code = self.proc.wait() if self.proc is not None else None
             self.close()
             row = dict.fromkeys(RESULTS, math.nan)
-            row.update(steps="", t="", order_changes="", status=studies.FAILED, flags="",
+            row.update(steps="", t="", order_changes="", status=classification.FAILED, flags="",
                        failure="process", message=f"the cell's process died (exit status {code})")
             return row
         self.close()
@@ -518,7 +520,7 @@ def _execute(table, todo, scheduler, workers, timeout, already):
     def record(cell, row):
         nonlocal failed
         table.append(cell, row)
-        failed += row["status"] in (studies.FAILED, TIMEOUT_STATUS)
+        failed += row["status"] in (classification.FAILED, TIMEOUT_STATUS)
         bar.set_postfix(done=bar.n + 1, failed=failed, left=bar.total - bar.n - 1, refresh=False)
         bar.update(1)
 

@@ -15,16 +15,20 @@ new cells and draws only the grid's cells.
 Work-precision diagrams after Hairer & Wanner, "Solving ODEs II" (1996),
 section IV.10; the Pareto front: the runs no other run beats on both cost
 and error.  The winner at an accuracy is the fastest run that reaches it
-(`studies.front_winners`): a measured row, no interpolation between N.
+(`front_winners`): a measured row, no interpolation between N.
 """
 
 from __future__ import annotations
 
 import os
 
-from sphpy import studies as S
-from sphpy import sweeps
-from sphpy.simulation import INTEGRATORS, SCENES
+from ..engine.simulation import INTEGRATORS, SCENES
+from ..studies.classification import STABLE
+from ..studies.sweeps import TIMEOUT, TIMEOUT_STATUS, sweep
+from ..studies.switches import STUDY_CFL
+from ..studies.work_precision import configuration
+from .front import fig_front
+from .stability import fig_atlas
 
 __all__ = ["FRONT_TABLE", "ATLAS_TABLE", "front_cells", "atlas_cells", "make_front", "make_atlas",
            "failure_list"]
@@ -33,7 +37,7 @@ FRONT_TABLE, FRONT_FIGURE = "front.csv", "front.png"
 ATLAS_TABLE, ATLAS_FIGURE = "atlas.csv", "atlas.png"
 
 #: The kernel study's recommended eta of each kernel (README "Kernels",
-#: `studies.recommend_eta`: the lowest Sod L1 at N = 1800 among the etas at
+#: `recommend_eta`: the lowest Sod L1 at N = 1800 among the etas at
 #: which the kernel neither pairs nor makes a Sod run unstable).
 RECOMMENDED_ETA = {"cubic_spline": 1.0, "quartic": 1.0, "quintic": 1.0, "wendland_c2": 1.0,
                    "wendland_c4": 1.1, "wendland_c6": 1.2}
@@ -58,11 +62,11 @@ ATLAS_TIMEOUT = 300.0
 
 def front_cells(quick=False):
     """The front's cells: each integrator at its study timestep factor
-    (`studies.STUDY_CFL`: euler 0.05, rk2 and leapfrog 0.25) x kernel (at
+    (`STUDY_CFL`: euler 0.05, rk2 and leapfrog 0.25) x kernel (at
     its recommended eta) x switch x mass rule x N."""
     ns = (90, 180) if quick else FRONT_NS
     kernels = ("wendland_c2",) if quick else tuple(RECOMMENDED_ETA)
-    return [dict(FRONT_SCENE, integrator=integ, cfl=S.STUDY_CFL[integ], kernel=kernel,
+    return [dict(FRONT_SCENE, integrator=integ, cfl=STUDY_CFL[integ], kernel=kernel,
                  eta=RECOMMENDED_ETA[kernel], viscosity=switch, mass=mass, n=n)
             for integ in INTEGRATORS for kernel in kernels for switch in SWITCHES
             for mass in MASSES for n in ns]
@@ -79,13 +83,13 @@ def atlas_cells(quick=False):
 
 
 def _run(path, cells, workers, timeout):
-    return sweeps.sweep(path, workers=workers, cells=cells, timeout=timeout)
+    return sweep(path, workers=workers, cells=cells, timeout=timeout)
 
 
 def make_front(out_dir, quick=False, workers=None):
     """Resume the front's sweep in out_dir/front.csv and draw front.png.
     Returns (path, {level: winning row or None}, rows)."""
-    rows = _run(os.path.join(out_dir, FRONT_TABLE), front_cells(quick), workers, sweeps.TIMEOUT)
+    rows = _run(os.path.join(out_dir, FRONT_TABLE), front_cells(quick), workers, TIMEOUT)
     ns = sorted({r["n"] for r in rows})
     title = ("Work-precision front: Sod, ideal gas $\\gamma$=1.4, L=1, t=0.2, L1 of $\\rho$ over |x| < 0.4; "
              "every integrator (cfl: euler 0.05, rk2 and leapfrog 0.25) x kernel (its recommended $\\eta$) "
@@ -97,16 +101,13 @@ def make_front(out_dir, quick=False, workers=None):
 
 
 def _front_figure(path, rows, title):
-    from sphpy import figures
-    return figures.fig_front(path, rows, title, names=("integrator", "kernel", "viscosity", "mass"),
-                             encode=dict(integrator="color", kernel="marker", viscosity="linestyle",
-                                         mass="fill"))
+    return fig_front(path, rows, title, names=("integrator", "kernel", "viscosity", "mass"),
+                      encode=dict(integrator="color", kernel="marker", viscosity="linestyle", mass="fill"))
 
 
 def make_atlas(out_dir, quick=False, workers=None):
     """Resume the atlas's sweep in out_dir/atlas.csv and draw atlas.png.
     Returns (path, {(scene, method): cell text}, rows)."""
-    from sphpy import figures
     rows = _run(os.path.join(out_dir, ATLAS_TABLE), atlas_cells(quick), workers, ATLAS_TIMEOUT)
     ns = sorted({r["n"] for r in rows})
     title = (f"Stability atlas: {len({r['scene'] for r in rows})} scenes (each with its own box, EOS and "
@@ -114,9 +115,8 @@ def make_atlas(out_dir, quick=False, workers=None):
              " (a cell: the worse of its runs); $\\eta$ 1.3, $\\alpha$ 1 ($\\alpha_{max}$; $\\alpha_{min}$ "
              f"0.1), $\\beta$ 2, $\\alpha_u$ 1, lattice masses; {len(rows)} runs, a run stopped after "
              f"{ATLAS_TIMEOUT:g} s (t/o)")
-    path, texts = figures.fig_atlas(os.path.join(out_dir, ATLAS_FIGURE), rows, title,
-                                    column_names=("viscosity", "kernel", "cfl"),
-                                    panel_names=("integrator",))
+    path, texts = fig_atlas(os.path.join(out_dir, ATLAS_FIGURE), rows, title,
+                            column_names=("viscosity", "kernel", "cfl"), panel_names=("integrator",))
     return path, texts, rows
 
 
@@ -125,7 +125,7 @@ def failure_list(rows, method=("integrator", "viscosity", "kernel", "cfl")):
     that did not end stable, methods and scenes in the rows' order."""
     out = {}
     for r in rows:
-        if r["status"] != S.STABLE:
-            what = "t/o" if r["status"] == sweeps.TIMEOUT_STATUS else (r["failure"] or r["flags"])
-            out.setdefault(S.configuration(r, method), []).append((r["scene"], r["n"], r["status"], what))
+        if r["status"] != STABLE:
+            what = "t/o" if r["status"] == TIMEOUT_STATUS else (r["failure"] or r["flags"])
+            out.setdefault(configuration(r, method), []).append((r["scene"], r["n"], r["status"], what))
     return out
