@@ -1,4 +1,4 @@
-"""The per-cell overhead of a sweep (sphpy/sweeps.py) against a bare
+"""The per-cell overhead of a sweep (sphpy/studies/sweeps.py) against a bare
 Simulation.run of the same cells, on the local pool and on a Dask
 LocalCluster (issue 15: target <= 50 ms per cell).
 

@@ -62,7 +62,7 @@ printf '\n$ tar tzf %s  (the files that matter)\n' "$(basename "$SDIST")"
 LISTING="$(tar tzf "$SDIST")"
 missing=0
 for f in LICENSE README.md pyproject.toml setup.py MANIFEST.in Makefile \
-         sphpy/_cdef.h sphpy/_build.py sphpy/py.typed sphpy/plot.py sphpy/figures.py sphpy/studies.py \
+         sphpy/_cdef.h sphpy/_build.py sphpy/py.typed sphpy/pictures/plot.py sphpy/pictures/figures.py sphpy/studies/runs.py sphpy/exact/ideal.py \
          tests/c/test_engine.c plotting/plot.py scripts/bootstrap.sh; do
   if grep -qx "sphpy-[^/]*/$f" <<<"$LISTING"; then echo "  have $f"; else echo "  MISSING $f"; missing=1; fi
 done
@@ -96,7 +96,8 @@ for meta in ("WHEEL", "METADATA"):
     for line in text.splitlines():
         if line.startswith(("Generator:", "License-Expression:", "License-File:")):
             print(f"  dist-info/{meta}: {line}")
-need = ["sphpy/py.typed", "sphpy/plot.py", "sphpy/figures.py", "sphpy/studies.py"]
+need = ["sphpy/py.typed", "sphpy/pictures/plot.py", "sphpy/pictures/figures.py", "sphpy/studies/runs.py",
+        "sphpy/exact/ideal.py", "sphpy/engine/simulation.py"]
 need_ext = [n for n in names if n.startswith("sphpy/_libsph") and n.endswith(".so")]
 missing = [n for n in need if n not in names] + ([] if need_ext else ["sphpy/_libsph*.so"])
 if missing:

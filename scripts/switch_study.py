@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The measurements of the leapfrog and viscosity-switch issue, printed as
-tables (sphpy/studies.py: sod_switch_table, sound_wave_damping,
+tables (sphpy/studies/switches.py: sod_switch_table, sound_wave_damping,
 best_configuration_search).  Run with one thread for timings:
 
     OMP_NUM_THREADS=1 .venv/bin/python scripts/switch_study.py [sod] [wave] [search]
@@ -10,11 +10,7 @@ best_configuration_search).  Run with one thread for timings:
 import sys
 
 from sphpy.engine.simulation import VISCOSITIES
-from sphpy.studies.switches import (
-    best_configuration_search,
-    sod_switch_table,
-    sound_wave_damping,
-)
+from sphpy.studies.switches import best_configuration_search, sod_switch_table, sound_wave_damping
 
 
 def sod():

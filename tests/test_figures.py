@@ -27,18 +27,8 @@ from sphpy.pictures.front import _front_line, _front_styles, fig_front
 from sphpy.pictures.stability import fig_atlas
 from sphpy.pictures.style import finish
 from sphpy.studies import sweeps
-from sphpy.studies.classification import (
-    CLASSES,
-    ENERGY_TOL,
-    FAILED,
-    OSCILLATING,
-    STABLE,
-    TV_TOL,
-    classify,
-    exact_state,
-    exact_valid,
-    stream_speed,
-)
+from sphpy.studies.classification import (CLASSES, ENERGY_TOL, FAILED, OSCILLATING, STABLE, TV_TOL, classify,
+                                          exact_state, exact_valid, stream_speed)
 from sphpy.studies.runs import case, run_case, simulation
 from sphpy.studies.switches import STUDY_CFL
 from sphpy.studies.work_precision import pareto_front, varying_names

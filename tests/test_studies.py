@@ -10,23 +10,10 @@ import pytest
 import sphpy
 from sphpy import exact, reference
 from sphpy.studies.classification import OSCILLATING, STABLE, contact_blip
-from sphpy.studies.kernels import (
-    PAIRING_THRESHOLD,
-    displaced_lattice,
-    kernel_case,
-    lattice_bias_table,
-    min_separation,
-    pairing_case,
-    pairing_summary,
-    recommend_eta,
-    run_pairing,
-)
+from sphpy.studies.kernels import (PAIRING_THRESHOLD, displaced_lattice, kernel_case, lattice_bias_table,
+                                   min_separation, pairing_case, pairing_summary, recommend_eta, run_pairing)
 from sphpy.studies.runs import case, run_case
-from sphpy.studies.switches import (
-    best_configuration_search,
-    sod_switch_table,
-    wave_amplitude,
-)
+from sphpy.studies.switches import best_configuration_search, sod_switch_table, wave_amplitude
 
 # --------------------------------------------------------------------------- the contact blip
 

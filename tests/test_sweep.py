@@ -1,4 +1,4 @@
-"""Tests of sphpy.sweep / `sphpy sweep` (sphpy/sweeps.py): the grid, the
+"""Tests of sphpy.sweep / `sphpy sweep` (sphpy/studies/sweeps.py): the grid, the
 table, failures and timeouts as rows, resuming after SIGINT, and the same
 rows locally, on a real Dask LocalCluster and serially, also after a Dask
 worker process is killed mid-sweep."""

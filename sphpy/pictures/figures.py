@@ -35,51 +35,17 @@ import time
 import numpy as np
 
 from ..studies.classification import ENERGY_TOL, TV_TOL, WINDOW
-from ..studies.kernels import (
-    sod_row,
-    kernel_order_cases,
-    kernel_study_cases,
-    kernel_study_summary,
-    lattice_bias_table,
-    pairing_cases,
-    pairing_summary,
-    recommend_eta,
-    run_pairing,
-)
-from ..studies.runs import (
-    run_cost,
-    description,
-    initial_state,
-    run_case,
-    run_tasks,
-    sweep_cell,
-)
+from ..studies.kernels import (sod_row, kernel_order_cases, kernel_study_cases, kernel_study_summary,
+                               lattice_bias_table, pairing_cases, pairing_summary, recommend_eta, run_pairing)
+from ..studies.runs import run_cost, description, initial_state, run_case, run_tasks, sweep_cell
 from ..studies.stability import stability_cfl_cases, stability_viscosity_cases
 from ..studies.sweeps import TIMEOUT_STATUS, sweep
 from ..studies.work_precision import series_name, work_precision_cases
 from .kernels import fig_kernels, fig_pairing
-from .report import (
-    figure_cases,
-    timing_tasks,
-    fig1,
-    fig2,
-    fig3,
-    fig4,
-    fig5,
-    fig6,
-    fig7,
-    fig8,
-    fig9,
-)
-from . import scenes
+from .report import figure_cases, timing_tasks, fig1, fig2, fig3, fig4, fig5, fig6, fig7, fig8, fig9
 from .stability import fig_stability_cfl, fig_stability_viscosity
-from .sweep_figures import (
-    ATLAS_FIGURE,
-    ATLAS_TABLE,
-    FRONT_FIGURE,
-    FRONT_TABLE,
-    failure_list,
-)
+from . import scenes, sweep_figures
+from .sweep_figures import ATLAS_FIGURE, ATLAS_TABLE, FRONT_FIGURE, FRONT_TABLE, failure_list
 from .work_precision import fig_work_precision, work_precision_series
 
 __all__ = ["FIGURES", "SUMMARY", "TABLES", "make_figures", "make_density_timing_figure", "main"]
@@ -100,7 +66,7 @@ FIGURES = (
     "stability_viscosity.png",
     "kernels.png",
     "pairing.png",
-    "sound_wave_order.png", "scenes.png", "switches.png",  # sphpy.figures_scenes
+    "sound_wave_order.png", "scenes.png", "switches.png",  # sphpy.pictures.scenes
     FRONT_FIGURE,
     ATLAS_FIGURE,
 )
@@ -136,12 +102,12 @@ def _second_tasks(quick, recommended):
 
 #: The sweep tables of the stability maps and the work-precision chart (in out_dir).
 TABLES = {"cfl": "stability_cfl.csv", "visc": "stability_viscosity.csv", "wp": "work_precision.csv"}
-#: The tables of the front and the atlas: resumed, never removed (`sphpy.sweep_figures`).
+#: The tables of the front and the atlas: resumed, never removed (`sphpy.pictures.sweep_figures`).
 RESUMED_TABLES = (FRONT_TABLE, ATLAS_TABLE)
 
 
 def _sweep(path, cases, jobs):
-    """The cases as one sweep (`sphpy.sweeps`) into the table at `path`, the
+    """The cases as one sweep (`sphpy.studies.sweeps`) into the table at `path`, the
     most expensive first (for the balance of the pool); returns its rows."""
     cells = [sweep_cell(c) for c in sorted(cases, key=lambda c: -run_cost(c))]
     return sweep(path, workers=jobs, cells=cells)
@@ -294,7 +260,7 @@ def _winner(r):
 def make_front(out_dir, quick=False, jobs=2):
     """The front (resuming front.csv): {"written": {name: path}, "winners":
     [{level, winning configuration}], "table"}."""
-    path, winners, _ = make_front(out_dir, quick, workers=jobs)
+    path, winners, _ = sweep_figures.make_front(out_dir, quick, workers=jobs)
     return dict(written={FRONT_FIGURE: path,
                          FRONT_TABLE: os.path.join(out_dir, FRONT_TABLE)},
                 winners=[dict(level=level, winner=_winner(r)) for level, r in winners.items()],
@@ -305,7 +271,7 @@ def make_atlas(out_dir, quick=False, jobs=2):
     """The atlas (resuming atlas.csv): {"written": {name: path}, "runs",
     "timeouts", "cell_seconds" (the sum of the runs' wall times),
     "failures" (`failure_list`), "table"}."""
-    path, _, rows = make_atlas(out_dir, quick, workers=jobs)
+    path, _, rows = sweep_figures.make_atlas(out_dir, quick, workers=jobs)
     return dict(written={ATLAS_FIGURE: path,
                          ATLAS_TABLE: os.path.join(out_dir, ATLAS_TABLE)},
                 runs=len(rows), timeouts=sum(r["status"] == TIMEOUT_STATUS for r in rows),

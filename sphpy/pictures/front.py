@@ -7,13 +7,7 @@ from __future__ import annotations
 
 from matplotlib.lines import Line2D
 
-from ..studies.work_precision import (
-    COMPLETED,
-    configuration,
-    front_winners,
-    pareto_front,
-    varying_names,
-)
+from ..studies.work_precision import COMPLETED, configuration, front_winners, pareto_front, varying_names
 from .style import blank_figure, finish
 
 #: The accuracies at which the front names its winner (issue 15).

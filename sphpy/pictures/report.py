@@ -21,19 +21,8 @@ import os
 
 import numpy as np
 
-from ..studies.classification import (
-    WINDOW,
-    exact_state,
-    excess_tv,
-    stream_speed,
-    window_mask,
-)
-from ..studies.density_timing import (
-    H_STARTS,
-    TIMING_NS,
-    binary_density_timing,
-    density_timing,
-)
+from ..studies.classification import WINDOW, exact_state, excess_tv, stream_speed, window_mask
+from ..studies.density_timing import H_STARTS, TIMING_NS, binary_density_timing, density_timing
 from .. import exact
 from ..studies.runs import case, description
 from .style import EXACT, LABELS, SPH, blank_figure, common_description, finish

@@ -1,10 +1,10 @@
 """The figures of the scenes and the viscosity switches (issues 11 and 13),
-built by `sphpy figures` (sphpy.figures registers them):
+built by `sphpy figures` (sphpy.pictures.figures registers them):
 
     sound_wave_order.png  the dissipation-free sound wave after one period: L1 of v over
                           A c against N, rk2 and leapfrog at A = 1e-4 and 1e-6, rk2 at 3e-5,
                           fitted orders
-                          (sphpy.scene_studies.sound_wave_convergence; the two floors explained
+                          (sphpy.studies.scenes.sound_wave_convergence; the two floors explained
                           in tests/test_scene_studies.py)
     scenes.png            every scene with its defaults at N = 400: rho (v for the sound wave)
                           against its exact, linear or Godunov reference solution, the window

@@ -10,14 +10,7 @@ from matplotlib.colors import ListedColormap
 from matplotlib.patches import Patch
 
 from ..engine.simulation import INTEGRATORS
-from ..studies.classification import (
-    ENERGY_TOL,
-    FAILED,
-    OSCILLATING,
-    STABLE,
-    TV_TOL,
-    WINDOW,
-)
+from ..studies.classification import ENERGY_TOL, FAILED, OSCILLATING, STABLE, TV_TOL, WINDOW
 from ..studies.sweeps import STATUSES, TIMEOUT_STATUS
 from ..studies.work_precision import configuration, varying_names
 
@@ -54,7 +47,7 @@ def _cell_text(r):
 
 
 def _rules_caption(limit="Step limit: 20x the nominal steps."):
-    return ("Classified by code (sphpy/studies.py), never by eye: failed (red) = the engine raised a "
+    return ("Classified by code (sphpy/studies/classification.py), never by eye: failed (red) = the engine raised a "
             "NumericalError, the cell names the failing quantity (u: negative internal energy, dt: "
             "timestep collapse or step limit, h: h solve, rho, x, ...); oscillating (orange) = completed but "
             "X: particles changed order (order_changes > 0), E: max over steps of |E - E(0)|/E(0) > "

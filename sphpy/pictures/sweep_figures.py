@@ -1,4 +1,4 @@
-"""The two figures of issue 15 that are whole sweeps (`sphpy.sweeps`): the
+"""The two figures of issue 15 that are whole sweeps (`sphpy.studies.sweeps`): the
 work-precision front and the stability atlas, each drawn from its table.
 
     front.png, front.csv   Sod (gamma 1.4, ideal gas, t = 0.2): every integrator x kernel

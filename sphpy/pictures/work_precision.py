@@ -109,7 +109,7 @@ def fig_work_precision(path, series, bias_table):
     bias = bias_table["one_plus_b"]["cubic_spline"]["1.3"]
     caption = ("L1 = mean |rho - rho_exact| over the particles with -0.4 < x < 0.4 at t = 0.2 (exact Riemann "
                "solution). Wall time: construction and run of one simulation, with the energy checked after every "
-               "step, in a sweep worker process (sphpy.sweeps: 2 workers on 2 cores, shared with other jobs), "
+               "step, in a sweep worker process (sphpy.studies.sweeps: 2 workers on 2 cores, shared with other jobs), "
                "one run per point: the smallest are noisy. The numpy "
                f"twin's errors agree with the C engine's to {agree['rk2']:.1e} (relative, rk2) and "
                f"{agree['euler']:.1e} (euler, whose growing instability amplifies round-off). Masses: the "

@@ -65,7 +65,7 @@ def simulation(c):
 
 
 def sweep_cell(c):
-    """A case as a cell of a sweep (`sphpy.sweeps`): scene, end time and the
+    """A case as a cell of a sweep (`sphpy.studies.sweeps`): scene, end time and the
     Simulation keywords.  A sweep measures the energy error after every step
     (`every_step`) and times one run (no `repeat_for`)."""
     return dict(scene=c["scene"], until=c["until"], **simulation_kwargs(c))

@@ -68,7 +68,7 @@ COMPLETED = (STABLE, OSCILLATING)
 
 
 def varying_names(rows, exclude=()):
-    """The parameter columns of sweep rows (`sphpy.sweeps.read_table`) whose
+    """The parameter columns of sweep rows (`sphpy.studies.sweeps.read_table`) whose
     value is not the same in every row, in column order, except `exclude`."""
     names = []
     for r in rows:
