@@ -60,14 +60,16 @@ def test_manifest_names_what_the_build_and_tests_need():
 
 
 def test_import_sphpy_imports_no_matplotlib():
-    code = ("import sys, sphpy, sphpy.cli, sphpy.io, sphpy.exact, sphpy.studies; "
+    code = ("import sys, sphpy, sphpy.cli, sphpy.io, sphpy.exact, sphpy.studies.runs, sphpy.studies.sweeps, "
+            "sphpy.studies.convergence, sphpy.engine.simulation; "
             "bad = sorted(m for m in sys.modules if m.split('.')[0] == 'matplotlib'); "
             "assert not bad, bad")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
 
 
-@pytest.mark.parametrize("command, name", [("plot", "plot"), ("figures", "figures"), ("sweep", "sweeps")])
+@pytest.mark.parametrize("command, name", [("plot", "pictures.plot"), ("figures", "pictures.figures"),
+                                           ("sweep", "studies.sweeps")])
 def test_cli_dispatches_to_the_package(command, name, monkeypatch):
     """`sphpy plot`, `sphpy figures` and `sphpy sweep` call sphpy.pictures.plot.main,
     sphpy.pictures.figures.main and sphpy.studies.sweeps.main, without touching sys.path (so
