@@ -1,5 +1,5 @@
 """The C engine behind `Simulation(engine="c")`: a thin layer over the cffi
-module `sphpy._libsph` with the same interface as `sphpy.reference.Engine`.
+module `sphpy._libsph` with the same interface as `sphpy.engine.twin.Engine`.
 
 GSL's default error handler aborts the process; it is turned off at import
 (the engine checks its own statuses).  Every failure of an operation on a

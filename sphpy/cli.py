@@ -139,7 +139,7 @@ _PARAM_DEST = {
 _OPTION_NAMES = {}
 
 # The largest number of dumps of a run (csrc/sph_sim.h SPH_DUMPS_MAX, the
-# rule of sphpy.reference.dump_times and of the C sph_dump_count).
+# rule of sphpy.engine.twin.dump_times and of the C sph_dump_count).
 _DUMPS_MAX = 1e8
 
 

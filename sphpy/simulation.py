@@ -20,7 +20,7 @@ import warnings
 
 import numpy as np
 
-from . import reference
+from .engine import twin
 from .errors import EngineMemoryError, InvalidParameterError, SPHError
 from .io import EnergyLogWriter, TsvWriter, energy_log_path, read_tsv, run_header
 
@@ -34,14 +34,14 @@ def _names(registry, twin):
     return c_registry(registry)
 
 
-SCENES = _names("scenes", reference.SCENES)
-EOSES = _names("eoses", reference.EOS_NAMES)
-INTEGRATORS = _names("integrators", reference.INTEGRATORS)
-KERNELS = _names("kernels", reference.KERNELS)
-MASS_RULES = _names("mass_rules", reference.MASS_RULES)
-BOUNDARIES = _names("boundaries", reference.BOUNDARIES)
+SCENES = _names("scenes", twin.SCENES)
+EOSES = _names("eoses", twin.EOS_NAMES)
+INTEGRATORS = _names("integrators", twin.INTEGRATORS)
+KERNELS = _names("kernels", twin.KERNELS)
+MASS_RULES = _names("mass_rules", twin.MASS_RULES)
+BOUNDARIES = _names("boundaries", twin.BOUNDARIES)
 # The fallback keeps the package importable until the twin has its switches.
-VISCOSITIES = _names("viscosities", reference.VISCOSITIES)
+VISCOSITIES = _names("viscosities", twin.VISCOSITIES)
 ENGINES = ("c", "python")
 
 def scene_defaults(name: str) -> dict:
@@ -55,7 +55,7 @@ def scene_defaults(name: str) -> dict:
     try:
         from ._engine import scene_defaults as c_defaults
     except ImportError:
-        return dict(reference.SCENE_DEFAULTS[name])
+        return dict(twin.SCENE_DEFAULTS[name])
     return c_defaults(name)
 
 
@@ -157,7 +157,7 @@ def _array(name, value, n=None):
 def _h_cap(width, boundary, kernel):
     """The largest h the box admits: a support reaches one image per end at
     most, R h <= L (walls) or L/2 (periodic) (docs/physics.md 12)."""
-    return width * (0.5 if boundary == "periodic" else 1.0) / reference.KERNELS[kernel].support
+    return width * (0.5 if boundary == "periodic" else 1.0) / twin.KERNELS[kernel].support
 
 
 def _eta(eta, n, kernel, smoothing_length):
@@ -168,7 +168,7 @@ def _eta(eta, n, kernel, smoothing_length):
     (about R eta terms each) would first exhaust time and memory (csrc/sph_sim.c
     eta_max)."""
     eta = _number("eta", eta, 0.0, low_open=True)
-    K = reference.KERNELS[kernel]
+    K = twin.KERNELS[kernel]
     bound = 3.0 * n * K.sigma * float(K.w(0.0))
     if smoothing_length is None and not eta <= bound:
         raise _bad("eta", eta, f"at most {bound:g} (3 N sigma w(0) for N = {n} and the "
@@ -217,7 +217,7 @@ class Simulation:
     `VISCOSITIES`: "fixed" (one alpha everywhere) or a switch, "mm97" or
     "cd10", with each particle's alpha in [`alpha_min`, `alpha`]
     (docs/physics.md 7.2-7.4).  `engine` is "c" (the
-    compiled engine) or "python" (the numpy twin in `sphpy.reference`).
+    compiled engine) or "python" (the numpy twin in `sphpy.engine.twin`).
     `kernel` is one of `KERNELS`; `mass` the mass rule of the scenes:
     "lattice" (each uniform state starts at its intended density: m = rho0
     dx / (1 + b), b the kernel sum's bias on its lattice, docs/physics.md
@@ -455,13 +455,13 @@ class Simulation:
                 if self.scene != "riemann":
                     states = {}
                 if arrays is None:
-                    arrays = dict(zip("xvum", reference.scene(
+                    arrays = dict(zip("xvum", twin.scene(
                         self.scene, params["n"], params["width"], eos=params["eos"],
                         gamma=params["gamma"], cs=params["cs"], kernel=params["kernel"],
                         eta=params["eta"], smoothing_length=params["smoothing_length"],
                         mass=mass, amplitude=amplitude, **states)))
-                self._engine = reference.Engine(arrays["x"], arrays["v"], arrays["u"],
-                                                arrays["m"], params["width"], **engine_params)
+                self._engine = twin.Engine(arrays["x"], arrays["v"], arrays["u"],
+                                           arrays["m"], params["width"], **engine_params)
                 if restart is not None:
                     _restart_twin(self._engine, *restart)
             except MemoryError:
@@ -641,7 +641,7 @@ class Simulation:
             interval = _number("dump_interval", 0.01 if dump_interval is None else dump_interval,
                                0.0, low_open=True)
             try:
-                times = reference.dump_times(t0, until, interval)
+                times = twin.dump_times(t0, until, interval)
             except InvalidParameterError:
                 raise InvalidParameterError(
                     f"invalid until={_show(until)} with dump_interval={_show(interval)}: more "
@@ -733,7 +733,7 @@ def _restart_twin(engine, h, t, alpha):
     engine.t = float(t)
     try:
         engine._evaluate()
-    except reference._Failure as f:
+    except twin.Failure as f:
         raise engine._error(f, engine.t, None) from None
 
 

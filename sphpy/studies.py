@@ -58,7 +58,7 @@ import numpy as np
 import sphpy
 from sphpy import exact
 from sphpy.simulation import INTEGRATORS
-from sphpy import reference
+from sphpy.engine import twin
 
 #: Relative total-energy error above which a completed ideal-gas run is flagged (E).
 #: 1e-2: rk2 at the default cfl = 0.25 stays below 1e-4 on the shock tube and
@@ -398,7 +398,7 @@ def _cost(c):
     """Rough relative cost of a run (for load balancing): steps x N x stages."""
     stages = 2 if c["integrator"] == "rk2" else 1
     per = 25.0 if c["engine"] == "python" else 1.0
-    support = reference.KERNELS[c.get("kernel", "cubic_spline")].support / 2.0  # neighbours per step
+    support = twin.KERNELS[c.get("kernel", "cubic_spline")].support / 2.0  # neighbours per step
     return (c["until"] / c["width"] * c["n"] ** 2 / c["cfl"] * stages * per * support
             * max(1, c.get("repeat_for", 0) * 10))
 
@@ -546,7 +546,7 @@ def fit_order(ns, errs):
 # --------------------------------------------------------------------------- the kernel study
 
 #: The kernels, in the registry's order (docs/physics.md section 3.2).
-KERNEL_NAMES = tuple(reference.KERNELS)
+KERNEL_NAMES = tuple(twin.KERNELS)
 #: The kernel study's Sod: Sod's own gamma (the report's runs use 5/3).
 KERNEL_GAMMA = 1.4
 #: A pairing run "pairs" when its smallest neighbour separation falls below this
@@ -839,11 +839,11 @@ def pairing_summary(results, grid):
 def lattice_bias_table(etas=(1.0, 1.2, 1.3, 1.5, 2.0)):
     """1 + b (the uniform lattice's kernel sum in units of m/dx, docs/physics.md
     section 18.1) and s = h/dx at each eta for every kernel, from
-    `sphpy.reference`; `c_engine_max_rel_diff`: the largest relative difference
+    `sphpy.engine.twin`; `c_engine_max_rel_diff`: the largest relative difference
     from the C engine's `sph_lattice_sum`/`sph_lattice_ratio` (None without it)."""
-    table = {k: {_eta_key(eta): reference.lattice_sum(k, reference.lattice_ratio(k, eta)) for eta in etas}
+    table = {k: {_eta_key(eta): twin.lattice_sum(k, twin.lattice_ratio(k, eta)) for eta in etas}
              for k in KERNEL_NAMES}
-    ratio = {k: {_eta_key(eta): reference.lattice_ratio(k, eta) for eta in etas} for k in KERNEL_NAMES}
+    ratio = {k: {_eta_key(eta): twin.lattice_ratio(k, eta) for eta in etas} for k in KERNEL_NAMES}
     diff = None
     try:
         from sphpy._libsph import ffi, lib

@@ -1,4 +1,4 @@
-"""The C engine against its numpy twin (sphpy.reference), which was written
+"""The C engine against its numpy twin (sphpy.engine.twin), which was written
 independently from docs/physics.md: after one step, after whole runs, and
 through the files that the binary and Simulation write (issue 3).
 
@@ -18,7 +18,6 @@ import numpy as np
 import pytest
 
 import sphpy
-import sphpy.reference
 import sphpy.simulation
 
 FIELDS = ("x", "v", "u", "m", "rho", "h", "P", "omega", "dvdt", "dudt")
@@ -239,13 +238,13 @@ KERNELS = ("cubic_spline", "quartic", "quintic", "wendland_c2", "wendland_c4", "
 def test_both_engines_hold_the_same_names():
     """The C registries (the one list the binary and Simulation take their
     names from) and the twin's own tables, written from docs/physics.md."""
-    from sphpy import reference
+    from sphpy.engine import twin
     from sphpy._engine import registry
-    assert registry("kernels") == tuple(reference.KERNELS) == KERNELS
-    assert registry("integrators") == reference.INTEGRATORS
-    assert registry("eoses") == reference.EOS_NAMES
-    assert registry("scenes") == reference.SCENES
-    assert registry("mass_rules") == reference.MASS_RULES
+    assert registry("kernels") == tuple(twin.KERNELS) == KERNELS
+    assert registry("integrators") == twin.INTEGRATORS
+    assert registry("eoses") == twin.EOS_NAMES
+    assert registry("scenes") == twin.SCENES
+    assert registry("mass_rules") == twin.MASS_RULES
 
 
 @pytest.mark.parametrize("kernel", KERNELS)
@@ -282,11 +281,11 @@ def test_kernels_on_unequal_masses(kernel, state, h_mode):
 # --- the periodic box (docs/physics.md 12.2) and the sound wave (14.5) -----
 
 def test_both_engines_hold_the_same_boundaries():
-    from sphpy import reference
+    from sphpy.engine import twin
     from sphpy._engine import registry
-    assert registry("boundaries") == reference.BOUNDARIES
+    assert registry("boundaries") == twin.BOUNDARIES
     assert all(sphpy.Simulation(s, n=18, engine="c").params["boundary"] ==
-               reference.SCENE_BOUNDARY[s] for s in reference.SCENES)
+               twin.SCENE_BOUNDARY[s] for s in twin.SCENES)
 
 
 SOUND_CASES = list(itertools.product(("isothermal", "ideal"), ("euler", "rk2", "leapfrog"),

@@ -11,7 +11,7 @@ import pytest
 
 import sphpy
 import sphpy.simulation
-from sphpy import reference
+from sphpy.engine import twin
 from test_cross_validation import ONE_STEP, WHOLE_RUN, WHOLE_RUN_DERIVATIVES
 from test_cross_validation_switches import assert_agree
 
@@ -26,7 +26,7 @@ INTEGRATORS = ("euler", "rk2", "leapfrog")
 
 
 def pair(scene, n=90, **kw):
-    d = reference.SCENE_DEFAULTS[scene]
+    d = twin.SCENE_DEFAULTS[scene]
     kw = dict(dict(width=d["width"], eos=d["eos"], gamma=d["gamma"]), **kw)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")   # inexact N_L (14.7), euler's timestep factor
@@ -35,11 +35,11 @@ def pair(scene, n=90, **kw):
 
 def test_both_engines_hold_the_same_scenes():
     from sphpy._engine import registry
-    assert registry("scenes") == reference.SCENES
-    assert registry("viscosities") == reference.VISCOSITIES
-    assert all(sphpy.Simulation(s, n=18, width=reference.SCENE_DEFAULTS[s]["width"],
-                                engine="c").params["boundary"] == reference.SCENE_BOUNDARY[s]
-               for s in reference.SCENES)
+    assert registry("scenes") == twin.SCENES
+    assert registry("viscosities") == twin.VISCOSITIES
+    assert all(sphpy.Simulation(s, n=18, width=twin.SCENE_DEFAULTS[s]["width"],
+                                engine="c").params["boundary"] == twin.SCENE_BOUNDARY[s]
+               for s in twin.SCENES)
 
 
 @pytest.mark.parametrize("scene", NEW_SCENES)
@@ -59,7 +59,7 @@ def test_one_step(scene, integrator):
 def test_short_run(scene):
     """A tenth of the scene's end time (3 to 60 steps)."""
     c, py = pair(scene)
-    t_end = reference.SCENE_DEFAULTS[scene]["end_time"] / 10
+    t_end = twin.SCENE_DEFAULTS[scene]["end_time"] / 10
     c.run(t_end)
     py.run(t_end)
     assert c.t == py.t == t_end
@@ -73,7 +73,7 @@ def test_switches_on_hard_scenes(scene, viscosity):
     """noh: c = 0, so 1/tau = 0 (mm97) and cd10's vsig = 0 between cold particles moving
     together (7.3, 7.4); toro3 and blast_wave: pressure ratios of 1e5."""
     c, py = pair(scene, viscosity=viscosity)
-    t_end = reference.SCENE_DEFAULTS[scene]["end_time"] / 10
+    t_end = twin.SCENE_DEFAULTS[scene]["end_time"] / 10
     c.run(t_end)
     py.run(t_end)
     assert_agree(c, py, WHOLE_RUN, f"t = {t_end}", WHOLE_RUN_DERIVATIVES)

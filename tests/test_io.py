@@ -640,10 +640,10 @@ def test_binary_energy_log_beside_odd_names(run_binary, tmp_path, name, log):
 @pytest.mark.parametrize("span,interval", [(0.2, 0.01), (0.0, 0.01), (0.005, 0.01), (1.0, 0.3),
                                            (1.0, 1e-8), (0.1 + 0.2, 0.1)])
 def test_dump_schedule_is_the_c_one(span, interval):
-    """The twin's dump times (sphpy.reference.dump_times, used by Simulation)
+    """The twin's dump times (sphpy.engine.twin.dump_times, used by Simulation)
     against the C engine's sph_dump_count / sph_dump_time."""
     from sphpy._libsph import lib
-    from sphpy.reference import dump_times
+    from sphpy.engine.twin import dump_times
     count = lib.sph_dump_count(span, interval)
     c_times = [lib.sph_dump_time(k, span, interval) for k in range(1, count)] + ([span] if count else [])
     assert dump_times(0.0, span, interval) == c_times

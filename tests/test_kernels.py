@@ -3,7 +3,7 @@ lattice-consistent masses (sections 14, 18, 18.1) of the numpy twin, and a point
 of the twin's kernels and lattice functions with the C engine's.
 
 Every tolerance says where its number comes from. EPS = 2^-52 = 2.2e-16. The exact values the
-twin is measured against are computed here, independently of sphpy.reference: each kernel's
+twin is measured against are computed here, independently of sphpy.engine.twin: each kernel's
 shape is rebuilt from the table of section 3.2 as exact piecewise polynomials with rational
 coefficients (fractions.Fraction), differentiated and integrated exactly, and evaluated exactly
 at the (exactly representable) float arguments.
@@ -17,7 +17,7 @@ from fractions import Fraction as Fr
 import numpy as np
 import pytest
 
-from sphpy import reference as ref
+from sphpy.engine import twin as ref
 from sphpy.errors import ConvergenceError, InvalidParameterError
 
 EPS = np.finfo(float).eps

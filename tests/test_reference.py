@@ -1,4 +1,4 @@
-"""Tests of the pure-numpy reference engine (sphpy.reference).
+"""Tests of the pure-numpy reference engine (sphpy.engine.twin).
 
 Every tolerance says where its number comes from. "Round-off" bounds are a few hundred to a few
 thousand ulps (eps = 2.2e-16) of the quantity's natural scale: a sum of ~10 O(1) terms carries
@@ -11,7 +11,8 @@ import math
 import numpy as np
 import pytest
 
-from sphpy import reference as ref
+from sphpy.engine import twin as ref
+from sphpy.engine.twin import boundary, forces
 from sphpy.errors import ConvergenceError, InvalidParameterError, NumericalError, TimestepError
 
 CUBIC = ref.KERNELS["cubic_spline"]
@@ -332,8 +333,8 @@ def test_extra_ghosts_change_nothing(monkeypatch):
     x, v, u, m = perturbed_lattice(seed=4)
     e = ref.Engine(x, v, u, m, 1.0, eos="ideal")
     before = snapshot(e)[0]
-    orig = ref.Engine._ghosts
-    monkeypatch.setattr(ref.Engine, "_ghosts", lambda self, x, reach: orig(self, x, 10 * self.width))
+    orig = boundary.images
+    monkeypatch.setattr(boundary, "images", lambda sim, x, reach: orig(sim, x, 10 * sim.width))
     e._evaluate()
     for k in ("h", "rho", "omega", "dvdt", "dudt"):
         # pairs beyond the support are masked or weigh exactly 0, so only the ghost count
@@ -429,8 +430,8 @@ def test_rk2_is_midpoint():
 def test_derivative_evaluations_per_step(monkeypatch, integrator, evaluations):
     e = make("colliding_streams", 60, 15.0, integrator=integrator)
     calls = []
-    orig = ref.Engine._derivatives
-    monkeypatch.setattr(ref.Engine, "_derivatives", lambda self: (calls.append(1), orig(self)))
+    orig = forces.derivatives
+    monkeypatch.setattr(forces, "derivatives", lambda sim: (calls.append(1), orig(sim)))
     for _ in range(3):
         e.step()                       # adaptive dt reuses f(y_n): no extra evaluation
     assert len(calls) == 3 * evaluations
@@ -728,13 +729,13 @@ def test_leapfrog_failure_in_final_kick_rolls_back(monkeypatch, field, injected,
     e.step()
     snap = snapshot(e)
     calls = []
-    orig = ref.Engine._derivatives
+    orig = forces.derivatives
 
-    def inject(self):
-        orig(self)
+    def inject(sim):
+        orig(sim)
         calls.append(1)
-        getattr(self, field)[7] = injected
-    monkeypatch.setattr(ref.Engine, "_derivatives", inject)
+        getattr(sim, field)[7] = injected
+    monkeypatch.setattr(forces, "derivatives", inject)
     with pytest.raises(NumericalError) as info:
         e.step(dt=dt)
     err = info.value
@@ -880,7 +881,7 @@ def test_periodic_images():
     (left end) and x_j + L of the leftmost (right end), velocity kept; walls mirror."""
     x, v, u, m = perturbed_lattice(n=12)
     e = ref.Engine(x, v, u, m, 1.0, boundary="periodic", eos="ideal")
-    X, src, nl, vsign = e._ghosts(e.x, 0.2)
+    X, src, nl, vsign = boundary.images(e, e.x, 0.2)
     assert np.all(np.diff(X) > 0) and np.all(vsign == 1.0)
     np.testing.assert_array_equal(X[nl:nl + e.n], e.x)
     np.testing.assert_array_equal(src[:nl], np.flatnonzero(e.x >= 0.5 - 0.2))
@@ -889,7 +890,7 @@ def test_periodic_images():
     np.testing.assert_array_equal(right, np.flatnonzero(e.x <= -0.5 + 0.2))
     np.testing.assert_array_equal(X[nl + e.n:], e.x[right] + 1.0)
     w = ref.Engine(x, v, u, m, 1.0, eos="ideal")
-    X, src, nl, vsign = w._ghosts(w.x, 0.2)
+    X, src, nl, vsign = boundary.images(w, w.x, 0.2)
     assert np.all(np.diff(X) >= 0)
     assert np.all(vsign[:nl] == -1.0) and np.all(vsign[nl + w.n:] == -1.0)
     np.testing.assert_array_equal(X[:nl], -1.0 - w.x[src[:nl]])

@@ -1,4 +1,4 @@
-"""The scenes of the numpy twin (sphpy.reference.scene) against docs/physics.md 14.6-14.12:
+"""The scenes of the numpy twin (sphpy.engine.twin.scene) against docs/physics.md 14.6-14.12:
 the defaults table, the riemann construction (equal masses on two lattices, the N_L rule, the
 warning), the Toro tests, shu_osher, blast_wave, noh and leblanc. The twin alone; the C
 engine's scenes are compared with these in tests/test_cross_validation_scenes.py.
@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from sphpy import exact
-from sphpy import reference as ref
+from sphpy.engine import twin as ref
 from sphpy.errors import InvalidParameterError
 
 SOD = ((1.0, 0.0, 1.0), (0.125, 0.0, 0.1))

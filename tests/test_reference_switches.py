@@ -1,4 +1,4 @@
-"""The viscosity switches of the numpy twin (sphpy.reference) against docs/physics.md 7.2-7.4
+"""The viscosity switches of the numpy twin (sphpy.engine.twin) against docs/physics.md 7.2-7.4
 (mm97: Morris & Monaghan 1997 with the source of Rosswog et al. 2000; cd10: Cullen & Dehnen
 2010 in 1D) and 11.4 (alpha in the integrators, the clamp, cd10's rise at the end of a step,
 the rollback). The twin alone: its cross-validation with the C engine is in
@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from sphpy import exact
-from sphpy import reference as ref
+from sphpy.engine import twin as ref
 from sphpy.errors import InvalidParameterError, NumericalError
 
 SWITCHES = ("mm97", "cd10")

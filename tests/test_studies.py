@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 import sphpy
-from sphpy import exact, reference, studies
+from sphpy import exact, studies
+from sphpy.engine import twin
 
 
 # --------------------------------------------------------------------------- the contact blip
@@ -87,7 +88,7 @@ def test_recommended_eta_skips_pairing_and_unstable_etas():
 def test_lattice_bias_table():
     table = studies.lattice_bias_table()
     assert table["etas"] == [1.0, 1.2, 1.3, 1.5, 2.0]
-    assert set(table["one_plus_b"]) == set(reference.KERNELS)
+    assert set(table["one_plus_b"]) == set(twin.KERNELS)
     assert round(table["one_plus_b"]["cubic_spline"]["1.3"], 10) == 1.0034014831   # section 18
     assert table["one_plus_b"]["cubic_spline"]["1"] == pytest.approx(1.0, abs=1e-15)
     assert table["c_engine_max_rel_diff"] < 1e-14

@@ -1,0 +1,386 @@
+"""The engine of the numpy twin: one 1D SPH simulation's state and its time stepping, tying
+the other modules together as csrc/sph_sim.c does (docs/physics.md sections 15, 16).
+
+This package is the twin that cross-checks csrc/ (see its docstring). One evaluation, after
+every update of y = (x, v, u) (and alpha under a switch), recomputes h, rho and Omega
+(density.py), P and c (eos.py), and dv/dt, du/dt (and d alpha/dt) (forces.py, switch.py),
+checking each derived field (15.1, 15.2); a step (integrate.py) saves the state, advances it
+and rolls it back if anything fails (15.3), raising NumericalError with the time of the step.
+The parameters are checked here, and the first guess of h made, as in csrc/sph_sim.c; so is
+the rule of a run's dump times (16), `dump_times`.
+"""
+
+import math
+
+import numpy as np
+
+from ...errors import ConvergenceError, InvalidParameterError, NumericalError, TimestepError
+from . import density, forces, integrate, switch
+from .boundary import BOUNDARIES
+from .eos import EOS_NAMES, pressure
+from .error import Failure
+from .integrate import CFL_STABLE, INTEGRATORS
+from .kernel import KERNELS
+from .registry import VISCOSITIES
+
+
+def dump_times(t0, until, interval):
+    """The dump times of a run from t0 to `until` after its first dump at t0 (docs/physics.md
+    section 16): every `interval` from t0, the last exactly at `until`; none when until == t0.
+    The count, ceil((until - t0) / interval (1 - 1e-12)), is checked before it becomes an int.
+    """
+    span = until - t0
+    if span == 0.0:
+        return []
+    ratio = span / interval * (1.0 - 1e-12)
+    if not ratio <= 1e8:   # also NaN
+        raise InvalidParameterError(
+            f"invalid duration {span!r} and dump interval {interval!r}: more than 100000000 dumps")
+    count = max(math.ceil(ratio), 1)
+    return [t0 + k * interval for k in range(1, count)] + [until]
+
+
+def _viscosity(viscosity, alpha_min, alpha_max):
+    """The checked (viscosity, alpha_min) of docs/physics.md 7.2: a name of VISCOSITIES and
+    0 <= alpha_min <= alpha_max. The upper bound binds only under a switch: `fixed` stores no
+    alpha_min, so a dissipation-free run (alpha = 0) keeps the default alpha_min."""
+    if viscosity not in VISCOSITIES:
+        raise InvalidParameterError(
+            f"invalid viscosity={viscosity!r}: must be one of {', '.join(VISCOSITIES)}")
+    try:
+        alpha_min = float(alpha_min)
+    except (TypeError, ValueError):
+        raise InvalidParameterError(f"invalid alpha_min={alpha_min!r}: must be a real number") \
+            from None
+    if not (math.isfinite(alpha_min) and alpha_min >= 0.0):
+        raise InvalidParameterError(f"invalid alpha_min={alpha_min!r}: must be finite and >= 0")
+    if viscosity != "fixed" and not alpha_min <= alpha_max:
+        raise InvalidParameterError(
+            f"invalid alpha_min={alpha_min!r}: must be <= alpha = {alpha_max!r} (alpha_max) "
+            f"under viscosity={viscosity!r}")
+    return viscosity, alpha_min
+
+
+def _first_bad(ok):
+    bad = np.flatnonzero(~ok)
+    return int(bad[0]) if bad.size else None
+
+
+class Engine:
+    """State and time stepping of one 1D SPH simulation (numpy reference implementation).
+
+    Arrays (float64, length n, in position order): x, v, u, m, rho, h, P, omega, c, dvdt, dudt.
+    Scalars: t, steps, dt_last (the last step taken, 0 before any), order_changes, width, n. The derivatives dvdt, dudt always belong to the
+    current state (they are f(y_n) of the next step), except after a leapfrog step: there they,
+    and P and c (which depend on u), belong to the predicted state (x_{n+1}, v_pred, u_pred) of
+    the step's evaluation, not to (x_{n+1}, v_{n+1}, u_{n+1}) (docs/physics.md section 11.3);
+    h, rho and Omega depend on x alone.
+
+    boundary: "walls" (mirror images, h <= L/R) or "periodic" (images x -+ L, h <= L/(2R),
+    positions wrapped into [-L/2, L/2)); docs/physics.md section 12.
+    """
+
+    #: Newton-Raphson limits of the smoothing-length solve (instance-overridable, for tests).
+    h_maxiter = 100
+    h_rtol = 1e-12
+
+    def __init__(self, x, v, u, m, width, *, eos="isothermal", gamma=5.0 / 3.0, cs=1.0,
+                 integrator="rk2", kernel="cubic_spline", smoothing_length=None, timestep=None,
+                 alpha=1.0, beta=2.0, alpha_u=1.0, eta=1.3, cfl=0.25, dt_min=1e-12,
+                 boundary="walls", viscosity="fixed", alpha_min=0.1):
+        if boundary not in BOUNDARIES:
+            raise InvalidParameterError(
+                f"unknown boundary {boundary!r} (known: {', '.join(BOUNDARIES)})")
+        self.boundary = boundary
+        self.periodic = boundary == "periodic"
+        if kernel not in KERNELS:
+            raise InvalidParameterError(f"unknown kernel {kernel!r} (known: {', '.join(KERNELS)})")
+        if eos not in EOS_NAMES:
+            raise InvalidParameterError(f"unknown equation of state {eos!r}")
+        if integrator not in INTEGRATORS:
+            raise InvalidParameterError(f"unknown integrator {integrator!r}")
+        self.kernel = KERNELS[kernel]
+        self.eos = eos
+        self.integrator = integrator
+        self.width = float(width)
+        self.gamma, self.cs = float(gamma), float(cs)
+        self.alpha_max, self.beta, self.alpha_u = float(alpha), float(beta), float(alpha_u)
+        self.viscosity, self.alpha_min = _viscosity(viscosity, alpha_min, self.alpha_max)
+        self.switched = self.viscosity != "fixed"
+        self.eta, self.cfl, self.dt_min = float(eta), float(cfl), float(dt_min)
+        self.smoothing_length = None if smoothing_length is None else float(smoothing_length)
+        eta_min = self.kernel.sigma * float(self.kernel.w(0.0))
+        if self.smoothing_length is None and not self.eta > eta_min:
+            # As h -> 0 a particle sees only itself, rho -> sigma w(0) m / h: f(h) has no
+            # negative end and the solve for h has no root (docs/physics.md section 4).
+            raise InvalidParameterError(
+                f"invalid eta={self.eta!r}: must exceed {eta_min!r} (sigma w(0) of the "
+                f"{self.kernel.name} kernel), below which the smoothing-length solve has no root")
+        self.timestep = None if timestep is None else float(timestep)
+
+        self.x = np.array(x, dtype=float)
+        self.v = np.array(v, dtype=float)
+        self.u = np.array(u, dtype=float)
+        self.m = np.array(m, dtype=float)
+        self.n = self.x.size
+        if self.n < 1 or not (self.v.size == self.u.size == self.m.size == self.n):
+            raise InvalidParameterError("x, v, u, m must be non-empty and of equal length")
+        hcap = self.h_cap
+        if self.smoothing_length is not None and not 0.0 < self.smoothing_length <= hcap:
+            # walls: a support R h <= L reaches at most one mirror image per wall (section 4.5);
+            # periodic: R h <= L/2, so no particle meets itself or a particle and its image (12.2)
+            raise InvalidParameterError(
+                f"smoothing length {self.smoothing_length!r} must lie in (0, {self._cap_name} = "
+                f"{hcap!r}] (R = {self.kernel.support:g} for the {self.kernel.name} kernel, "
+                f"{self.boundary} boundary)")
+        # The caller sorts; keep the invariant anyway (not counted as an order change).
+        if np.any(self.x[1:] < self.x[:-1]):
+            p = np.argsort(self.x, kind="stable")
+            self.x, self.v, self.u, self.m = self.x[p], self.v[p], self.u[p], self.m[p]
+        # alpha: the state of a switch (7.2), starting at alpha_max; under `fixed` the parameter,
+        # never changed. target: cd10's max(alpha_loc, alpha_min) of the last evaluation (7.4).
+        self.alpha = np.full(self.n, self.alpha_max)
+        self.dalphadt = np.zeros(self.n)
+        self.alpha_target = np.full(self.n, self.alpha_max)
+
+        self.t = 0.0
+        self.steps = 0
+        self.dt_last = 0.0
+        self.order_changes = 0
+        self.h = self._initial_h()
+        self.rho = np.zeros(self.n)
+        self.omega = np.ones(self.n)
+        self.P = np.zeros(self.n)
+        self.c = np.zeros(self.n)
+        self.dvdt = np.zeros(self.n)
+        self.dudt = np.zeros(self.n)
+        try:
+            self._check_y()
+            self._evaluate()
+        except Failure as f:
+            raise self._error(f, self.t, None) from None
+        self.warnings = self._warnings()
+        self.threads = 1
+
+    @property
+    def h_cap(self):
+        """The largest smoothing length: L/R with walls, L/(2R) in the periodic box (4.5, 12.2)."""
+        return self.width / ((2.0 if self.periodic else 1.0) * self.kernel.support)
+
+    @property
+    def _cap_name(self):
+        return "L/(2R)" if self.periodic else "L/R"
+
+    def _warnings(self):
+        """Warnings about the set-up (docs/physics.md section 15), one line each: a fixed h under
+        which some particle sees no neighbour (nor an image: with walls the end particles' own
+        images are 2 (distance to the wall) away; in the periodic box the nearest image of an end
+        particle is the other end's), and an adaptive timestep factor above the
+        integrator's stable one."""
+        out = []
+        if self.smoothing_length is not None:
+            half = self.width / 2
+            gaps = np.diff(self.x)
+            if self.periodic:   # the nearest image: of the particle at the other end
+                seam = self.x[0] + self.width - self.x[-1]
+                first, last = seam, seam
+            else:               # the end particles' own mirror images
+                first, last = 2.0 * (self.x[0] + half), 2.0 * (half - self.x[-1])
+            left = np.concatenate(([first], gaps))
+            right = np.concatenate((gaps, [last]))
+            reach = self.kernel.support * self.smoothing_length
+            alone = np.flatnonzero((left >= reach) & (right >= reach))
+            if alone.size:
+                out.append(f"fixed smoothing length {self.smoothing_length:.3g}: {alone.size} "
+                           f"particles (the first at x = {self.x[alone[0]]:.6g}) see no neighbour "
+                           f"within the kernel support {reach:.3g}")
+        stable = CFL_STABLE[self.integrator]
+        if self.timestep is None and self.cfl > stable:
+            out.append(f"{self.integrator} with timestep factor {self.cfl:.3g}: above {stable:.3g}, "
+                       "the largest factor stable at every N of the stability map "
+                       "(figures/stability_cfl.png); expect oscillations or a blow-up")
+        return out
+
+    # ---------------------------------------------------------------- public diagnostics
+
+    def density(self, from_scratch=False, h0=None):
+        """Recompute h, rho, Omega, P and c at the current positions (derivatives untouched).
+        A variable h is solved for from the current h or, with `from_scratch`, from `h0` for
+        every particle (capped at h_cap) if given, else from the first guess of a run
+        (`_initial_h`) -- the C engine's sph_sim_density_from_scratch."""
+        if from_scratch and self.smoothing_length is None:
+            self.h = self._initial_h() if h0 is None else np.full(self.n, min(h0, self.h_cap))
+        try:
+            density.solve(self)
+            pressure(self)
+            self._check_density()
+        except Failure as f:
+            raise self._error(f, self.t, None) from None
+
+    def energy(self):
+        """(kinetic, internal, total) = (sum m v^2/2, sum m u, their sum)."""
+        kinetic = float(np.sum(0.5 * self.m * self.v * self.v))
+        internal = float(np.sum(self.m * self.u))
+        return kinetic, internal, kinetic + internal
+
+    def momentum(self):
+        """Total momentum sum m v."""
+        return float(np.sum(self.m * self.v))
+
+    def timestep_criterion(self):
+        """(dt, particle): the adaptive criterion at the current state and the limiting particle."""
+        return integrate.timestep(self)
+
+    # ---------------------------------------------------------------- stepping
+
+    def step(self, dt=None, t_stop=float("inf")):
+        """Advance one step and return the dt taken.
+
+        dt: explicit step (overrides the fixed and adaptive timestep). The step is clipped to
+        t_stop; if clipped, t becomes t_stop exactly. On any failure the state from before the
+        step is restored and NumericalError (ConvergenceError, TimestepError) is raised.
+        """
+        t0 = self.t
+        if dt is not None:
+            dt, limiter, how = float(dt), None, "explicit"
+        elif self.timestep is not None:
+            dt, limiter, how = self.timestep, None, "fixed"
+        else:
+            (dt, limiter), how = self.timestep_criterion(), "adaptive"
+        if how == "adaptive" and not dt >= self.dt_min:      # also catches NaN
+            raise TimestepError(
+                f"{how} timestep dt={dt!r} is below dt_min={self.dt_min!r} at t={t0!r}"
+                + ("" if limiter is None else f" (limited by particle {limiter})"),
+                t=t0, particle=limiter, quantity="dt", value=dt)
+        remaining = float(t_stop) - t0
+        if not remaining > 0.0:
+            raise InvalidParameterError(f"t_stop={t_stop!r} is not after t={t0!r}")
+        clipped = dt >= remaining
+        if clipped:
+            dt = remaining
+        if not math.isfinite(dt):
+            raise TimestepError(f"{how} timestep is infinite at t={t0!r} and no t_stop bounds it",
+                                t=t0, particle=limiter, quantity="dt", value=dt)
+        if not clipped and t0 + dt == t0:  # below half the rounding unit of t: for ever
+            raise TimestepError(f"timestep dt = {dt!r} does not advance t = {t0!r} (it is "
+                                "below half the rounding unit of t)", t=t0, quantity="dt", value=dt)
+
+        saved = self._save()
+        self.stage_t = t0                  # the time of the stage under way (integrate.py)
+        try:
+            integrate.STEPS[self.integrator](self, t0, dt)
+            if self.viscosity == "cd10":
+                # CD10's instantaneous rise, the last thing a step does (7.4, 11.4): to the
+                # target of the evaluation just made, whose derivatives keep the alpha before it
+                switch.raise_alpha(self)
+        except Failure as f:
+            self._roll_back(saved)
+            raise self._error(f, t0, self.stage_t, dt) from None
+        except BaseException:          # anything else (KeyboardInterrupt too): keep the last good state
+            self._roll_back(saved)
+            raise
+        self.t = float(t_stop) if clipped else t0 + dt
+        self.steps += 1
+        self.dt_last = dt
+        return dt
+
+    # ---------------------------------------------------------------- internals: rollback
+
+    def _save(self):
+        arrays = {k: getattr(self, k).copy() for k in
+                  ("x", "v", "u", "m", "rho", "h", "P", "omega", "c", "dvdt", "dudt",
+                   "alpha", "dalphadt", "alpha_target")}
+        return arrays, self.t, self.steps, self.order_changes
+
+    def _roll_back(self, saved):
+        """Restore the state of before the step and evaluate it again (docs/physics.md 15.3):
+        for euler and rk2 that gives the saved fields back; for leapfrog the saved derivatives
+        were those of the previous step's predicted v, u, and are now those of (x, v, u)."""
+        self._restore(saved)
+        if self.integrator == "leapfrog":
+            try:
+                self._evaluate()
+            except Failure:           # it passed before the step; keep the saved fields if not
+                self._restore(saved)
+
+    def _restore(self, saved):
+        arrays, self.t, self.steps, self.order_changes = saved
+        for k, a in arrays.items():
+            setattr(self, k, a)
+
+    def _error(self, f, t_good, t_fail, dt=None):
+        cls = ConvergenceError if f.quantity == "h_solve" else NumericalError
+        quantity = "h" if f.quantity == "h_solve" else f.quantity
+        if t_fail is None:             # construction or density(): no step to undo
+            where = f" at t={t_good!r}"
+        else:
+            where = (f" at t={t_fail!r} (step of dt={dt!r} from t={t_good!r}); "
+                     f"state kept at t={t_good!r}")
+        msg = f"{f.what}: {quantity} of particle {f.particle} = {f.value!r}{where}"
+        return cls(msg, t=t_good, particle=f.particle, quantity=quantity, value=f.value)
+
+    # ---------------------------------------------------------------- internals: checks
+
+    def _check_y(self):
+        half = self.width / 2
+        state = (("x", self.x), ("v", self.v), ("u", self.u))
+        if self.switched:           # alpha is state under a switch (15.2)
+            state += (("alpha", self.alpha),)
+        for name, arr in state:
+            i = _first_bad(np.isfinite(arr))
+            if i is not None:
+                raise Failure(name, i, float(arr[i]), "non-finite value")
+        if self.eos == "ideal":
+            i = _first_bad(self.u >= 0.0)
+            if i is not None:
+                raise Failure("u", i, float(self.u[i]), "negative internal energy")
+        if self.periodic:   # after the wrap: a particle that moved by more than L left the box
+            i = _first_bad((self.x >= -half) & (self.x < half))
+            box = f"[-{half!r}, {half!r})"
+        else:
+            i = _first_bad((self.x >= -half) & (self.x <= half))
+            box = f"[-{half!r}, {half!r}]"
+        if i is not None:
+            raise Failure("x", i, float(self.x[i]), f"particle outside the box {box}")
+
+    def _check_density(self):
+        for name in ("rho", "h", "P"):
+            arr = getattr(self, name)
+            i = _first_bad(np.isfinite(arr))
+            if i is not None:
+                raise Failure(name, i, float(arr[i]), "non-finite value")
+        i = _first_bad(self.rho > 0.0)
+        if i is not None:
+            raise Failure("rho", i, float(self.rho[i]), "non-positive density")
+        i = _first_bad(np.isfinite(self.omega) & (self.omega > 0.0))
+        if i is not None:  # a non-positive Omega would reverse the pressure force
+            raise Failure("omega", i, float(self.omega[i]), "non-finite or non-positive grad-h term")
+
+    # ---------------------------------------------------------------- internals: physics
+
+    def _evaluate(self):
+        """Everything that depends on y: h, rho, Omega, P, c, then dv/dt and du/dt."""
+        density.solve(self)
+        pressure(self)
+        self._check_density()
+        forces.derivatives(self)
+        for name in ("dvdt", "dudt"):
+            arr = getattr(self, name)
+            i = _first_bad(np.isfinite(arr))
+            if i is not None:
+                raise Failure(name, i, float(arr[i]), "non-finite derivative")
+
+    def _initial_h(self):
+        """Fixed h, or the Newton starting guess eta * local mean spacing (the end particles'
+        outer neighbours: their mirror images with walls, the other end's periodic images),
+        capped to h_cap."""
+        if self.smoothing_length is not None:
+            return np.full(self.n, self.smoothing_length)
+        L = self.width
+        if self.periodic:
+            xe = np.concatenate(([self.x[-1] - L], self.x, [self.x[0] + L]))
+        else:
+            xe = np.concatenate(([-L - self.x[0]], self.x, [L - self.x[-1]]))
+        spacing = 0.5 * (xe[2:] - xe[:-2])
+        spacing = np.where(spacing > 0.0, spacing, L / self.n)
+        return np.minimum(self.eta * spacing, self.h_cap)
