@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 import sphpy
-from sphpy import exact, reference
+from sphpy import exact
+from sphpy.engine import twin
 from sphpy.studies.classification import OSCILLATING, STABLE, contact_blip
 from sphpy.studies.kernels import (PAIRING_THRESHOLD, displaced_lattice, kernel_case, lattice_bias_table,
                                    min_separation, pairing_case, pairing_summary, recommend_eta, run_pairing)
@@ -91,7 +92,7 @@ def test_recommended_eta_skips_pairing_and_unstable_etas():
 def test_lattice_bias_table():
     table = lattice_bias_table()
     assert table["etas"] == [1.0, 1.2, 1.3, 1.5, 2.0]
-    assert set(table["one_plus_b"]) == set(reference.KERNELS)
+    assert set(table["one_plus_b"]) == set(twin.KERNELS)
     assert round(table["one_plus_b"]["cubic_spline"]["1.3"], 10) == 1.0034014831   # section 18
     assert table["one_plus_b"]["cubic_spline"]["1"] == pytest.approx(1.0, abs=1e-15)
     assert table["c_engine_max_rel_diff"] < 1e-14

@@ -1,2 +1,3 @@
-"""The run engine: `Simulation` (simulation.py) over either engine, the compiled C engine through
-cffi (c_engine.py) or the numpy twin (twin/, one module per file of csrc/)."""
+"""The run engine: `Simulation` (simulation.py, the one class a user drives) over either engine: the
+compiled C engine of csrc/ through cffi (c_engine.py), or `twin`, the independent pure-numpy twin of
+that engine which cross-checks it (twin/, one module per file of csrc/)."""

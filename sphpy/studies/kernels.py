@@ -10,14 +10,14 @@ import warnings
 
 import numpy as np
 
-from .. import reference
+from ..engine import twin
 from ..engine.simulation import Simulation
 from ..errors import NumericalError
 from .classification import BLIP_HALF_WIDTH, STABLE, WINDOW, classify
 from .runs import case, error_info, fit_order
 
 #: The kernels, in the registry's order (docs/physics.md section 3.2).
-KERNEL_NAMES = tuple(reference.KERNELS)
+KERNEL_NAMES = tuple(twin.KERNELS)
 #: The kernel study's Sod: Sod's own gamma (the report's runs use 5/3).
 KERNEL_GAMMA = 1.4
 #: A pairing run "pairs" when its smallest neighbour separation falls below this
@@ -307,11 +307,11 @@ def pairing_summary(results, grid):
 def lattice_bias_table(etas=(1.0, 1.2, 1.3, 1.5, 2.0)):
     """1 + b (the uniform lattice's kernel sum in units of m/dx, docs/physics.md
     section 18.1) and s = h/dx at each eta for every kernel, from
-    `sphpy.reference`; `c_engine_max_rel_diff`: the largest relative difference
+    `sphpy.engine.twin`; `c_engine_max_rel_diff`: the largest relative difference
     from the C engine's `sph_lattice_sum`/`sph_lattice_ratio` (None without it)."""
-    table = {k: {_eta_key(eta): reference.lattice_sum(k, reference.lattice_ratio(k, eta)) for eta in etas}
+    table = {k: {_eta_key(eta): twin.lattice_sum(k, twin.lattice_ratio(k, eta)) for eta in etas}
              for k in KERNEL_NAMES}
-    ratio = {k: {_eta_key(eta): reference.lattice_ratio(k, eta) for eta in etas} for k in KERNEL_NAMES}
+    ratio = {k: {_eta_key(eta): twin.lattice_ratio(k, eta) for eta in etas} for k in KERNEL_NAMES}
     diff = None
     try:
         from .._libsph import ffi, lib

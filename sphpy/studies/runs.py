@@ -19,7 +19,8 @@ import warnings
 
 import numpy as np
 
-from .. import exact, reference
+from .. import exact
+from ..engine import twin
 from ..engine.simulation import Simulation
 from ..errors import NumericalError
 from .classification import contact_blip, exact_state, excess_tv, window_mask
@@ -216,7 +217,7 @@ def run_cost(c):
     """Rough relative cost of a run (for load balancing): steps x N x stages."""
     stages = 2 if c["integrator"] == "rk2" else 1
     per = 25.0 if c["engine"] == "python" else 1.0
-    support = reference.KERNELS[c.get("kernel", "cubic_spline")].support / 2.0  # neighbours per step
+    support = twin.KERNELS[c.get("kernel", "cubic_spline")].support / 2.0  # neighbours per step
     return (c["until"] / c["width"] * c["n"] ** 2 / c["cfl"] * stages * per * support
             * max(1, c.get("repeat_for", 0) * 10))
 
