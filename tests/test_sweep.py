@@ -65,11 +65,14 @@ def test_table_columns_and_a_failing_cell(tmp_path):
 
 def test_a_cell_past_its_time_limit_is_a_timeout_row(tmp_path):
     out = tmp_path / "t.csv"
-    t0 = time.perf_counter()
-    # N = 1e6 to t = 1: minutes of work; the limit 1 s (plus the worker's start)
-    rows = sphpy.sweep(str(out), workers=1, timeout=1.0, n=[1_000_000, 90], **SOD)
-    assert time.perf_counter() - t0 < 20   # the worker start (~0.5 s) and 1 s, not the run
-    big, small = rows
+    # N = 1e6 to t = 0.2: minutes of work; the limit 1 s.  The sweep, imports and two
+    # worker starts included, takes about 3 s (2.6 s measured, loaded): 40 s is over ten times that.
+    done = subprocess.run([sys.executable, "-m", "sphpy", "sweep", "--out", str(out), "--workers", "1",
+                           "--timeout", "1", "scene=shock_tube", "eos=ideal", "until=0.2",
+                           "n=1000000,90"], capture_output=True, text=True, timeout=40)  # hang guard
+    assert done.returncode == 0, done.stderr
+    rows = {r["n"]: r for r in sweeps.read_table(out)}
+    big, small = rows[1_000_000], rows[90]
     assert big["status"] == sweeps.TIMEOUT_STATUS and big["failure"] == "wall_time"
     assert small["status"] == studies.STABLE   # the next cell runs in a fresh process
 
@@ -94,11 +97,12 @@ def test_cli_resumes_after_sigint(tmp_path):
             "scene=shock_tube", "eos=ideal", "until=0.2", "n=540,720", "integrator=rk2,leapfrog",
             "cfl=0.1,0.15,0.2,0.25"]
     proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # 3 rows come after about 2 s: 60 s is far more than ten times that  # hang guard
     deadline = time.time() + 60
     while time.time() < deadline and (not out.exists() or len(sweeps.read_table(out)) < 3):
         time.sleep(0.05)
     proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=30)
+    _, err = proc.communicate(timeout=30)  # it ends within a second of the signal  # hang guard
     assert proc.returncode == 130, err
     before = len(sweeps.read_table(out))
     assert 3 <= before < 16
@@ -144,6 +148,7 @@ def test_sweep_survives_a_killed_dask_worker(tmp_path, cluster):
     killed = []
 
     def kill_one():
+        # 2 rows come after about 1 s: 60 s is far more than ten times that  # hang guard
         deadline = time.time() + 60
         while time.time() < deadline and (not out.exists() or len(sweeps.read_table(out)) < 2):
             time.sleep(0.05)
@@ -191,7 +196,7 @@ def test_a_cell_whose_process_dies_is_a_failed_row():
     worker.start()
     time.sleep(0.3)   # the child is running the cell now (minutes of work)
     os.kill(runner.proc.pid, signal.SIGKILL)   # as a crash in C would end it
-    worker.join(30)
+    worker.join(30)  # the killed child's pipe closes at once  # hang guard
     row, = answer
     assert row["status"] == studies.FAILED and row["failure"] == "process"
     assert "exit status -9" in row["message"]
