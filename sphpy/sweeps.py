@@ -18,7 +18,9 @@ the largest relative energy error over the steps, the momentum drift, order
 changes and excess total variation) and the stability class `status` by the
 stability maps' rules (`sphpy.studies.classify`): stable, oscillating (the
 rules that fired in `flags`), failed (`failure` the failing quantity,
-`message` the engine's) or timeout.
+`message` the engine's) or timeout.  A value the Simulation constructor
+refuses is refused before any cell runs (its InvalidParameterError), never
+a `failed` row.
 
 Reliability.  Each row is written by this process (never a worker, so a
 retried task cannot write twice) with one write call and fsync as its cell
@@ -58,6 +60,7 @@ import numpy as np
 
 import sphpy
 from sphpy import studies
+from sphpy.errors import EngineMemoryError, OutputError
 from sphpy.simulation import Simulation, scene_defaults
 
 __all__ = ["sweep", "run_cell", "read_table", "cell_key", "grid_cells", "RESULTS", "TIMEOUT", "main"]
@@ -73,6 +76,10 @@ STATUSES = studies.CLASSES + (TIMEOUT_STATUS,)
 TIMEOUT = 3600.0
 #: The names that are not Simulation parameters.
 EXTRA = {"until": float}
+#: Seconds to wait for a Dask scheduler to answer (Dask's own default is 30):
+#: one on a network answers within one, and nothing listening should be
+#: reported at once, not after half a minute.
+CONNECT_TIMEOUT = 5.0
 
 
 # --------------------------------------------------------------------------- parameters
@@ -185,6 +192,22 @@ class _Solution:
 
 def _simulation_kwargs(cell):
     return {k: v for k, v in cell.items() if k not in EXTRA}
+
+
+def _refuse_invalid(cells):
+    """Raise the InvalidParameterError of the first cell whose parameters the
+    Simulation constructor refuses, before any cell runs: a misspelt name or a
+    value out of range is the user's mistake, not a `failed` row that looks
+    like a numerical failure.  Each cell is constructed (the constructor's own
+    checks, not a copy of them) and closed at once; a cell too large for this
+    machine's memory is left to its run, on a worker that may have more."""
+    for cell in cells:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            try:
+                Simulation(**_simulation_kwargs(cell)).close()
+            except EngineMemoryError:
+                pass
 
 
 def run_cell(cell):
@@ -401,7 +424,10 @@ class _Table:
         self.path = path
         self.rows = []
         self.header = list(names) + list(RESULTS)
-        self.fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_APPEND, 0o644)
+        try:
+            self.fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_APPEND, 0o644)
+        except OSError as e:
+            raise OutputError(f"cannot open the table {path!r}: {e.strerror}") from None
         try:
             self._open()
         except BaseException:
@@ -434,8 +460,11 @@ class _Table:
     def _write(self, fields):
         buf = io.StringIO()
         csv.writer(buf, lineterminator="\n").writerow(fields)
-        os.write(self.fd, buf.getvalue().encode())
-        os.fsync(self.fd)
+        try:
+            os.write(self.fd, buf.getvalue().encode())
+            os.fsync(self.fd)
+        except OSError as e:
+            raise OutputError(f"cannot write the table {self.path!r}: {e.strerror}") from None
 
     def keys(self):
         return {cell_key({k: v for k, v in r.items() if k in self.names and v != ""}) for r in self.rows}
@@ -492,14 +521,21 @@ def sweep(out, scheduler=None, workers=None, cells=(), timeout=TIMEOUT, **grid):
     timeout = float(timeout)
     if not timeout > 0:
         raise ValueError(f"invalid timeout={timeout!r}: must be > 0")
-    table = _Table(out, _names(todo_all))
+    _refuse_invalid(todo_all)
+    # Connected before the table is opened: an unreachable scheduler leaves no file.
+    client = _connect(scheduler) if isinstance(scheduler, str) else scheduler
     try:
-        done = table.keys()
-        todo = [c for c in todo_all if cell_key(c) not in done]
-        if todo:
-            _execute(table, todo, scheduler, workers, timeout, already=len(todo_all) - len(todo))
+        table = _Table(out, _names(todo_all))
+        try:
+            done = table.keys()
+            todo = [c for c in todo_all if cell_key(c) not in done]
+            if todo:
+                _execute(table, todo, client, workers, timeout, already=len(todo_all) - len(todo))
+        finally:
+            table.close()
     finally:
-        table.close()
+        if client is not scheduler:
+            client.close()
     rows = {cell_key({k: v for k, v in r.items() if k in table.names and v != ""}): r for r in table.rows}
     return [_typed_row(rows[cell_key(c)]) for c in todo_all]
 
@@ -553,24 +589,30 @@ def _dask_task(cell, timeout):
     return _DASK_RUNNERS.run(cell, timeout)
 
 
-def _dask(todo, scheduler, timeout, record):
+def _connect(address):
+    """A Dask client of the scheduler at `address`; ConnectionError, one line,
+    if none answers within CONNECT_TIMEOUT."""
     try:
-        from dask.distributed import Client, as_completed
+        from dask.distributed import Client
     except ImportError:
         raise ImportError("a sweep on a Dask scheduler needs dask.distributed: pip install sphpy[dask]") from None
-    client = Client(scheduler) if isinstance(scheduler, str) else scheduler
     try:
-        futures = {}
-        for c in todo:
-            futures[client.submit(_dask_task, c, timeout, pure=False)] = c
-        try:
-            for f in as_completed(futures):
-                record(futures[f], f.result())
-        finally:
-            client.cancel(list(futures))
+        return Client(address, timeout=CONNECT_TIMEOUT)
+    except OSError:  # Dask's "Timed out trying to connect ...", whatever the cause
+        raise ConnectionError(f"cannot connect to the Dask scheduler {address}: no answer within "
+                              f"{CONNECT_TIMEOUT:g} s") from None
+
+
+def _dask(todo, client, timeout, record):
+    from dask.distributed import as_completed
+    futures = {}
+    for c in todo:
+        futures[client.submit(_dask_task, c, timeout, pure=False)] = c
+    try:
+        for f in as_completed(futures):
+            record(futures[f], f.result())
     finally:
-        if client is not scheduler:
-            client.close()
+        client.cancel(list(futures))
 
 
 # --------------------------------------------------------------------------- the command
@@ -608,7 +650,7 @@ def main(argv=None, prog="sphpy sweep"):
             cells.append(cell)
         rows = sweep(args.out, scheduler=args.scheduler, workers=args.workers, cells=cells,
                      timeout=args.timeout, **grid)
-    except (ValueError, ImportError) as e:
+    except (ValueError, ImportError, OutputError, ConnectionError) as e:
         print(f"{prog}: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

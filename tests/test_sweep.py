@@ -121,6 +121,55 @@ def test_cli_refuses_bad_input(tmp_path, capsys):
     assert not (tmp_path / "t.csv").exists()
 
 
+def _one_line(err):
+    assert err.count("\n") == 1 and err.startswith("sphpy sweep: "), err
+    return err
+
+
+def test_cli_names_a_table_it_cannot_open(tmp_path, capsys):
+    missing = tmp_path / "no such dir" / "t.csv"
+    assert sweeps.main(["--out", str(missing), "n=10"]) == 2
+    err = _one_line(capsys.readouterr().err)
+    assert f"cannot open the table {str(missing)!r}: No such file or directory" in err
+
+
+@pytest.mark.parametrize("given,named", [("integrator=leapfrg", "integrator='leapfrg'"),
+                                         ("n=0,90", "n=0"), ("width=-1", "width=-1.0")])
+def test_cli_refuses_a_value_the_constructor_refuses_before_any_cell(tmp_path, capsys, given, named):
+    out = tmp_path / "t.csv"
+    assert sweeps.main(["--out", str(out), "scene=shock_tube", "until=0.2", "n=90", given]) == 2
+    assert f"invalid {named}: must be" in _one_line(capsys.readouterr().err)
+    assert not out.exists()   # no table, no row: nothing ran
+
+
+def test_a_refused_cell_adds_nothing_to_an_existing_table(tmp_path, capsys):
+    out = tmp_path / "t.csv"
+    sphpy.sweep(str(out), workers=1, n=90, **SOD)
+    before = out.read_bytes()
+    capsys.readouterr()   # the first sweep's progress bar
+    assert sweeps.main(["--out", str(out), "--workers", "1", "scene=shock_tube", "eos=ideal",
+                        "until=0.2", "n=45,90", "cfl=0.2,-1"]) == 2
+    assert "invalid cfl=-1.0: must be" in _one_line(capsys.readouterr().err)
+    assert out.read_bytes() == before
+
+
+def test_cli_reports_an_unreachable_scheduler_in_one_line(tmp_path):
+    import socket
+    with socket.socket() as s:   # a port nothing listens on once this socket is closed
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    out = tmp_path / "t.csv"
+    # Dask's own connect timeout raised to 600 s: only the sweep's short one ends
+    # this within the guard (the run takes about 7 s: 5 s of waiting and the imports).
+    env = dict(os.environ, DASK_DISTRIBUTED__COMM__TIMEOUTS__CONNECT="600s")
+    done = subprocess.run([sys.executable, "-m", "sphpy", "sweep", "--out", str(out), "--scheduler",
+                           f"tcp://127.0.0.1:{port}", "n=10"], capture_output=True, text=True, env=env,
+                          timeout=70)  # hang guard
+    assert done.returncode == 2
+    assert f"cannot connect to the Dask scheduler tcp://127.0.0.1:{port}" in _one_line(done.stderr)
+    assert not out.exists()   # no header-only table left behind
+
+
 # --------------------------------------------------------------------------- Dask
 
 
