@@ -48,7 +48,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from . import exact
-from .errors import InvalidParameterError, SPHError
+from .errors import FormatError, InvalidParameterError, SPHError
 from .io import TsvData, read_tsv
 
 __all__ = ["plot_file", "animate_file", "make_figure", "exact_profiles", "energy_series", "main"]
@@ -505,6 +505,19 @@ def _default_out(path, ext):
     return out
 
 
+def _read_complete_frames(path):
+    """The file's frames; a last frame cut short (the file truncated, or its
+    writer killed mid-frame) dropped with a warning, as a restart drops it
+    (`read_tsv(..., allow_partial=True)`), every other fault raised."""
+    try:
+        return read_tsv(path)
+    except FormatError:
+        data = read_tsv(path, allow_partial=True)  # the same fault, unless it was a cut last frame
+    warnings.warn(f"{data.path}: the last frame is cut short; plotting the {data.n_frames} complete "
+                  f"frame{'s' if data.n_frames > 1 else ''}", stacklevel=3)
+    return data
+
+
 def plot_file(path, frame=-1, out=None, fmt=None, dpi=100, left=None, right=None, x0=None) -> str:
     """Plot one frame of a TSV file and save it; returns the path written.
 
@@ -512,8 +525,9 @@ def plot_file(path, frame=-1, out=None, fmt=None, dpi=100, left=None, right=None
     "svg"; None takes it from `out`'s extension, else png. out: default the
     input path with its extension replaced by the format's. left, right, x0:
     the run's Riemann states (`exact_profiles`).
-    Raises FormatError for a bad file, InvalidParameterError for a bad frame or
-    format, OSError if the file cannot be read or the figure written.
+    A last frame cut short is dropped with a warning. Raises FormatError for
+    a bad file, InvalidParameterError for a bad frame or format, OSError if the
+    file cannot be read or the figure written.
     """
     if fmt is None:
         ext = os.path.splitext(os.fspath(out))[1].lower().lstrip(".") if out is not None else ""
@@ -521,7 +535,7 @@ def plot_file(path, frame=-1, out=None, fmt=None, dpi=100, left=None, right=None
     fmt = str(fmt).lower()
     if fmt not in FORMATS:
         raise InvalidParameterError(f"fmt must be one of {', '.join(FORMATS)}, got {fmt!r}")
-    data = read_tsv(path)
+    data = _read_complete_frames(path)
     fig = make_figure(data, frame, dpi=dpi, left=left, right=right, x0=x0)
     out = _default_out(path, fmt) if out is None else os.fsdecode(os.fspath(out))
     fig.savefig(out, format=fmt)
@@ -532,14 +546,15 @@ def animate_file(path, out=None, fps=10, every=1, dpi=80, left=None, right=None,
     """Write a GIF of every frame (every `every`-th, always the last) of a TSV file.
 
     out: default the input path with the extension .gif. Returns the path written.
-    left, right, x0: the run's Riemann states (`exact_profiles`).
+    left, right, x0: the run's Riemann states (`exact_profiles`). A last frame
+    cut short is dropped with a warning.
     """
     if isinstance(every, bool) or not isinstance(every, (int, np.integer)) or every < 1:
         raise InvalidParameterError(f"every must be a positive integer, got {every!r}")
     if not (isinstance(fps, (int, float)) and math.isfinite(fps) and fps > 0):
         raise InvalidParameterError(f"fps must be a positive number, got {fps!r}")
     states = _given_states(left, right, x0)
-    data = read_tsv(path)
+    data = _read_complete_frames(path)
     out = _default_out(path, "gif") if out is None else os.fsdecode(os.fspath(out))
     plot = _Plot(data, dpi=dpi, states=states)
     limits = plot.all_frame_limits()
@@ -589,15 +604,18 @@ def main(argv=None, prog="sphpy plot") -> int:
     if (args.left is None) != (args.right is None) or (args.x0 is not None and args.left is None):
         parser.error("--left and --right go together (and --x0 needs them)")
     states = dict(left=args.left, right=args.right, x0=args.x0)
+    from .cli import _show_warning
     try:
-        if args.gif:
-            written = animate_file(args.file, out=args.out, **states)
-        else:
-            written = plot_file(args.file, frame=args.frame, out=args.out,
-                                fmt="pdf" if args.pdf else (None if args.out else "png"), **states)
-    except (SPHError, OSError) as exc:
+        with warnings.catch_warnings():
+            warnings.showwarning = _show_warning  # one line each, as `sphpy run`'s
+            if args.gif:
+                written = animate_file(args.file, out=args.out, **states)
+            else:
+                written = plot_file(args.file, frame=args.frame, out=args.out,
+                                    fmt="pdf" if args.pdf else (None if args.out else "png"), **states)
+    except (SPHError, OSError) as exc:  # bad input or output file: 2, as `SPH` and `sphpy run`
         print(f"{prog}: error: {exc}", file=sys.stderr)
-        return 1
+        return 2
     print(written)
     return 0
 

@@ -179,6 +179,37 @@ def test_out_and_format(tmp_path):
         plot.animate_file(path, every=0)
 
 
+def _cut_last_frame(path):
+    """The file as a writer killed mid-frame leaves it: its last 40 bytes gone."""
+    data = path.read_bytes()
+    path.write_bytes(data[:-40])
+
+
+def test_a_cut_last_frame_is_dropped_with_a_warning(tmp_path):
+    path = synthetic_run(tmp_path / "cut.tsv", "shock_tube", "ideal", frames=3)
+    _cut_last_frame(path)
+    for write in (plot.plot_file, plot.animate_file):
+        with pytest.warns(UserWarning, match="the last frame is cut short; plotting the 2 complete frames"):
+            assert_file(write(path), GIF_MAGIC if write is plot.animate_file else PNG_MAGIC)
+    with pytest.warns(UserWarning), pytest.raises(InvalidParameterError, match="has 2 frame"):
+        plot.plot_file(path, frame=2)   # the cut frame is not there to plot
+    lines = path.read_bytes().splitlines(keepends=True)
+    lines[3] = b"1\tx\n"   # a bad line that is not the last: refused, cut frame or not
+    path.write_bytes(b"".join(lines))
+    with pytest.raises(FormatError, match="line 4"):
+        plot.plot_file(path)
+
+
+def test_command_line_plots_a_cut_file_with_one_warning_line(tmp_path):
+    path = synthetic_run(tmp_path / "cut.tsv", "shock_tube", "ideal", frames=3)
+    _cut_last_frame(path)
+    r = subprocess.run([sys.executable, "-m", "sphpy", "plot", str(path)], capture_output=True, text=True,
+                       env=dict(os.environ, MPLBACKEND="Agg"), timeout=120)  # a few seconds  # hang guard
+    assert r.returncode == 0, r.stderr
+    assert r.stderr == f"sphpy: warning: {path}: the last frame is cut short; plotting the 2 complete frames\n"
+    assert_file(tmp_path / "cut.png", PNG_MAGIC)
+
+
 def test_bad_file_raises_format_error(tmp_path):
     bad = tmp_path / "bad.tsv"
     bad.write_text("not a tsv\n")
@@ -202,10 +233,14 @@ def test_command_line(tmp_path, command):
     r = run(str(path), "--gif", "--out", str(tmp_path / "anim.gif"))
     assert r.returncode == 0, r.stderr
     assert_file(tmp_path / "anim.gif", GIF_MAGIC)
+    # bad input: 2, as `SPH` and `sphpy run`
     r = run(str(tmp_path / "missing.tsv"))
-    assert r.returncode == 1 and "missing.tsv" in r.stderr and "Traceback" not in r.stderr
+    assert r.returncode == 2 and "missing.tsv" in r.stderr and "Traceback" not in r.stderr
     r = run(str(path), "--frame", "9")
-    assert r.returncode == 1 and "out of range" in r.stderr
+    assert r.returncode == 2 and "out of range" in r.stderr
+    path.write_text("not a tsv\n")
+    r = run(str(path))
+    assert r.returncode == 2 and "cli.tsv" in r.stderr and "Traceback" not in r.stderr
 
 
 def _exact_lines(fig):
