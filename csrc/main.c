@@ -345,6 +345,17 @@ static void print_warnings(const char *warnings) {
   }
 }
 
+/* Under the isothermal gas the P of --left and --right sets only u, which
+ * the run carries unchanged (docs/physics.md 14.7, 8.3): said in one line,
+ * the text of `sphpy run`'s (sphpy/cli.py ISOTHERMAL_STATES). */
+static void warn_unused_pressures(const options *o, const sph_sim *sim) {
+  if ((o->seen[OPT_LEFT] || o->seen[OPT_RIGHT]) &&
+      strcmp(sph_sim_params(sim)->eos, "isothermal") == 0)
+    print_warnings("isothermal gas: the P of --left and --right is not used "
+                   "(P = cs^2 rho); it sets only u, which the run carries "
+                   "unchanged");
+}
+
 static void progress(const sph_sim *sim, double t_end, void *ctx) {
   (void)ctx;
   fprintf(stderr, "\rt = %.4f / %.4f  steps %ld", sph_sim_t(sim), t_end,
@@ -564,7 +575,10 @@ int main(int argc, char **argv) {
     fprintf(stderr, "SPH: %s\n", err.message);
     return exit_status(status);
   }
-  if (!o.quiet) print_warnings(sph_sim_warnings(sim));
+  if (!o.quiet) {
+    print_warnings(sph_sim_warnings(sim));
+    warn_unused_pressures(&o, sim);
+  }
   struct sigaction sa;
   memset(&sa, 0, sizeof sa);
   sa.sa_handler = on_sigint;

@@ -313,6 +313,13 @@ def _restart(args):
     return 0
 
 
+#: Under the isothermal gas the P of --left and --right sets only u, which the
+#: run carries unchanged (docs/physics.md 14.7, 8.3); the binary's text
+#: (csrc/main.c warn_unused_pressures).
+ISOTHERMAL_STATES = ("isothermal gas: the P of --left and --right is not used (P = cs^2 rho); "
+                     "it sets only u, which the run carries unchanged")
+
+
 def _run(args):
     from .simulation import Simulation
 
@@ -350,6 +357,8 @@ def _run(args):
             _perf_tests(args)
         else:
             sim = Simulation(args.init, **_parameters(args))
+            if ("left" in typed or "right" in typed) and sim.params["eos"] == "isothermal":
+                warnings.warn(ISOTHERMAL_STATES)
             sim.run(args.duration, dump_interval=args.dump_interval, output=args.file,
                     progress=False if args.quiet else None)
     except (InvalidParameterError, OutputError) as error:

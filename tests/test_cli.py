@@ -120,6 +120,27 @@ def test_warnings_are_one_line_each_and_quiet_hides_them(tmp_path, engine):
     assert quiet.returncode == 0 and quiet.stderr == ""
 
 
+@pytest.mark.parametrize("states", [["--left", "1,0,3"], ["--right", "0.125,0,0.2"],
+                                    ["--left", "1,0,3", "--right", "0.125,0,0.2"]])
+def test_both_say_in_one_line_that_the_isothermal_gas_ignores_p(binary, tmp_path, states):
+    """Under -e isothermal the P of --left/--right sets only u: the binary and
+    `sphpy run` say so, in the same words, and -q silences it.  N = 90 with
+    rho_L / rho_R = 8: no other warning (the lattices have their densities)."""
+    base = ["-i", "riemann", "-N", "90", "-t", "0.001", *states]
+    said = {}
+    for name, command in (("SPH", [str(binary)]), ("sphpy", SPHPY)):
+        loud = _run(command, tmp_path, *base, "-e", "isothermal", "-f", "o.tsv")
+        assert loud.returncode == 0, loud.stderr
+        lines = loud.stderr.splitlines()
+        assert len(lines) == 1 and lines[0].startswith(f"{name}: warning: isothermal gas: "), lines
+        said[name] = lines[0].removeprefix(f"{name}: warning: ")
+        for quiet in (["-e", "isothermal", "-q"], ["-e", "ideal"]):   # silenced; the ideal gas uses P
+            other = _run(command, tmp_path, *base, *quiet, "-f", "o.tsv")
+            assert other.returncode == 0 and other.stderr == "", (quiet, other.stderr)
+    assert said["SPH"] == said["sphpy"]
+    assert "--left and --right" in said["SPH"] and "not used" in said["SPH"]
+
+
 def test_main_leaves_the_warning_machinery_alone(tmp_path, capsys):
     """cli.main in a process (not a subprocess) restores warnings' state."""
     import warnings
