@@ -16,6 +16,7 @@ import math
 import numbers
 import os
 import sys
+import time
 import warnings
 
 import numpy as np
@@ -203,6 +204,13 @@ def _twin_fits(n):
 
 def _first(mask):
     return int(np.flatnonzero(mask)[0])
+
+
+#: Seconds of wall time between rewrites of `Simulation.run`'s progress bar,
+#: whatever the dump interval: a long run with few dumps shows it is moving.
+PROGRESS_SECONDS = 1.0
+#: The bar's clock (tests count its rewrites on a clock of their own).
+_progress_clock = time.monotonic
 
 
 class Simulation:
@@ -621,8 +629,9 @@ class Simulation:
         the step that reaches `until` is shortened to end there
         (docs/physics.md section 16).  A numerical failure or
         KeyboardInterrupt writes the last good state as the final dump before
-        the exception propagates.  `progress`: show a progress bar (default:
-        when stderr is a terminal).
+        the exception propagates.  `progress`: show a progress bar, rewritten
+        about every PROGRESS_SECONDS of wall time (default: when stderr is a
+        terminal).
         """
         if until is None:
             if self._end_time is None:
@@ -663,10 +672,21 @@ class Simulation:
         bar = None
         if progress and times:
             from tqdm import tqdm
-            bar = tqdm(total=until - t0, unit="t", leave=False)
+            # every update shown: `advanced` spaces them in wall time
+            bar = tqdm(total=until - t0, leave=False, mininterval=0, miniters=0,
+                       bar_format="{l_bar}{bar}| t = {n:.4g} / {total:.4g} [{elapsed}<{remaining}]")
         engine = self._live
         span = until - t0
         steps = 0  # of this run
+        shown, last_shown = t0, _progress_clock()
+
+        def advanced():
+            # After a step: the bar moved on if PROGRESS_SECONDS have passed.
+            nonlocal shown, last_shown
+            now = _progress_clock()
+            if bar is not None and now - last_shown >= PROGRESS_SECONDS:
+                bar.update(engine.t - shown)
+                shown, last_shown = engine.t, now
 
         def reaches(j, offset):
             # A fixed timestep's step j ends past `offset` (from t0), to a
@@ -677,12 +697,12 @@ class Simulation:
             if writer is not None:
                 writer.write()
             for k, t_dump in enumerate(times, 1):
-                start = engine.t
                 try:
                     if fixed is None:
                         # Adaptive: steps clipped so that t_dump is hit exactly.
                         while engine.t < t_dump:
                             engine.step(None, t_dump)
+                            advanced()
                     else:
                         # Fixed dt (docs/physics.md section 16): every step is
                         # dt; the dump follows the first step at or past its
@@ -693,9 +713,8 @@ class Simulation:
                             engine.step(until - engine.t if reaches(steps + 1, span) else fixed,
                                         until)
                             steps += 1
+                            advanced()
                 finally:
-                    if bar is not None:
-                        bar.update(engine.t - start)
                     if writer is not None:
                         writer.write()
         finally:

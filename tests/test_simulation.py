@@ -3,6 +3,7 @@
 
 import gc
 import math
+import sys
 
 import numpy as np
 import pytest
@@ -182,3 +183,42 @@ def test_failed_run_keeps_last_good_state(engine, tmp_path):
     data = sphpy.read_tsv(tmp_path / "o.tsv")
     assert data.times[-1] == sim.t  # the last frame is the last good state
     np.testing.assert_array_equal(data.x[-1], sim.x)
+
+
+def _clock_of_quarter_seconds(monkeypatch):
+    """Simulation.run's progress clock advancing 0.25 s at each reading (one
+    at the start, one after each step): the bar is due every 4th step."""
+    import itertools
+    from sphpy import simulation
+    readings = itertools.count()
+    monkeypatch.setattr(simulation, "_progress_clock", lambda: next(readings) * 0.25)
+
+
+def _rewrites(text):
+    return text.count("%|")   # every rewrite of the bar draws its percentage and bar
+
+
+@pytest.mark.parametrize("engine", ["c", "python"])
+@pytest.mark.parametrize("timestep", [None, 1.5e-3], ids=["adaptive", "fixed"])
+@pytest.mark.parametrize("dump_interval", [None, 0.002], ids=["one dump", "25 dumps"])
+def test_progress_is_rewritten_every_second_whatever_the_dumps(monkeypatch, capsys, tmp_path, engine,
+                                                              timestep, dump_interval):
+    """D4 of issue 26: with one dump the bar used to show only at the end; now
+    once per second of (here fake) wall time, and with many dumps not more."""
+    _clock_of_quarter_seconds(monkeypatch)
+    sim = sphpy.Simulation("shock_tube", n=90, eos="ideal", engine=engine, timestep=timestep)
+    output = None if dump_interval is None else tmp_path / "o.tsv"
+    sim.run(0.05, dump_interval=dump_interval, output=output, progress=True)
+    assert sim.steps >= 20   # enough steps for several rewrites
+    # The first drawing, then one every 4th step (a second of the fake clock).
+    assert _rewrites(capsys.readouterr().err) == 1 + sim.steps // 4
+
+
+def test_sphpy_run_rewrites_its_progress_every_second(monkeypatch, capsys, tmp_path):
+    from sphpy import cli
+    _clock_of_quarter_seconds(monkeypatch)
+    monkeypatch.setattr(sys.stderr, "isatty", lambda: True)   # the bar shows on a terminal only
+    assert cli.main(["run", "-N", "90", "-e", "ideal", "-t", "0.05", "-d", "0.05", "-f",
+                     str(tmp_path / "o.tsv")]) == 0
+    steps = sphpy.io.read_energy_log(tmp_path / "o.ev")["steps"][-1]
+    assert steps >= 20 and _rewrites(capsys.readouterr().err) == 1 + steps // 4
