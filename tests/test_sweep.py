@@ -66,11 +66,14 @@ def test_table_columns_and_a_failing_cell(tmp_path):
 
 def test_a_cell_past_its_time_limit_is_a_timeout_row(tmp_path):
     out = tmp_path / "t.csv"
-    t0 = time.perf_counter()
-    # N = 1e6 to t = 1: minutes of work; the limit 1 s (plus the worker's start)
-    rows = sphpy.sweep(str(out), workers=1, timeout=1.0, n=[1_000_000, 90], **SOD)
-    assert time.perf_counter() - t0 < 20   # the worker start (~0.5 s) and 1 s, not the run
-    big, small = rows
+    # N = 1e6 to t = 0.2: minutes of work; the limit 1 s.  The sweep, imports and two
+    # worker starts included, takes about 3 s (2.6 s measured, loaded): 40 s is over ten times that.
+    done = subprocess.run([sys.executable, "-m", "sphpy", "sweep", "--out", str(out), "--workers", "1",
+                           "--timeout", "1", "scene=shock_tube", "eos=ideal", "until=0.2",
+                           "n=1000000,90"], capture_output=True, text=True, timeout=40)  # hang guard
+    assert done.returncode == 0, done.stderr
+    rows = {r["n"]: r for r in sweeps.read_table(out)}
+    big, small = rows[1_000_000], rows[90]
     assert big["status"] == sweeps.TIMEOUT_STATUS and big["failure"] == "wall_time"
     assert small["status"] == STABLE   # the next cell runs in a fresh process
 
@@ -95,11 +98,12 @@ def test_cli_resumes_after_sigint(tmp_path):
             "scene=shock_tube", "eos=ideal", "until=0.2", "n=540,720", "integrator=rk2,leapfrog",
             "cfl=0.1,0.15,0.2,0.25"]
     proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # 3 rows come after about 2 s: 60 s is far more than ten times that  # hang guard
     deadline = time.time() + 60
     while time.time() < deadline and (not out.exists() or len(sweeps.read_table(out)) < 3):
         time.sleep(0.05)
     proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=30)
+    _, err = proc.communicate(timeout=30)  # it ends within a second of the signal  # hang guard
     assert proc.returncode == 130, err
     before = len(sweeps.read_table(out))
     assert 3 <= before < 16
@@ -116,6 +120,55 @@ def test_cli_refuses_bad_input(tmp_path, capsys):
     assert "unknown sweep parameter 'nn'" in capsys.readouterr().err
     assert sweeps.main(["--out", str(tmp_path / "t.csv"), "n"]) == 2
     assert not (tmp_path / "t.csv").exists()
+
+
+def _one_line(err):
+    assert err.count("\n") == 1 and err.startswith("sphpy sweep: "), err
+    return err
+
+
+def test_cli_names_a_table_it_cannot_open(tmp_path, capsys):
+    missing = tmp_path / "no such dir" / "t.csv"
+    assert sweeps.main(["--out", str(missing), "n=10"]) == 2
+    err = _one_line(capsys.readouterr().err)
+    assert f"cannot open the table {str(missing)!r}: No such file or directory" in err
+
+
+@pytest.mark.parametrize("given,named", [("integrator=leapfrg", "integrator='leapfrg'"),
+                                         ("n=0,90", "n=0"), ("width=-1", "width=-1.0")])
+def test_cli_refuses_a_value_the_constructor_refuses_before_any_cell(tmp_path, capsys, given, named):
+    out = tmp_path / "t.csv"
+    assert sweeps.main(["--out", str(out), "scene=shock_tube", "until=0.2", "n=90", given]) == 2
+    assert f"invalid {named}: must be" in _one_line(capsys.readouterr().err)
+    assert not out.exists()   # no table, no row: nothing ran
+
+
+def test_a_refused_cell_adds_nothing_to_an_existing_table(tmp_path, capsys):
+    out = tmp_path / "t.csv"
+    sphpy.sweep(str(out), workers=1, n=90, **SOD)
+    before = out.read_bytes()
+    capsys.readouterr()   # the first sweep's progress bar
+    assert sweeps.main(["--out", str(out), "--workers", "1", "scene=shock_tube", "eos=ideal",
+                        "until=0.2", "n=45,90", "cfl=0.2,-1"]) == 2
+    assert "invalid cfl=-1.0: must be" in _one_line(capsys.readouterr().err)
+    assert out.read_bytes() == before
+
+
+def test_cli_reports_an_unreachable_scheduler_in_one_line(tmp_path):
+    import socket
+    with socket.socket() as s:   # a port nothing listens on once this socket is closed
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    out = tmp_path / "t.csv"
+    # Dask's own connect timeout raised to 600 s: only the sweep's short one ends
+    # this within the guard (the run takes about 7 s: 5 s of waiting and the imports).
+    env = dict(os.environ, DASK_DISTRIBUTED__COMM__TIMEOUTS__CONNECT="600s")
+    done = subprocess.run([sys.executable, "-m", "sphpy", "sweep", "--out", str(out), "--scheduler",
+                           f"tcp://127.0.0.1:{port}", "n=10"], capture_output=True, text=True, env=env,
+                          timeout=70)  # hang guard
+    assert done.returncode == 2
+    assert f"cannot connect to the Dask scheduler tcp://127.0.0.1:{port}" in _one_line(done.stderr)
+    assert not out.exists()   # no header-only table left behind
 
 
 # --------------------------------------------------------------------------- Dask
@@ -147,6 +200,7 @@ def test_sweep_survives_a_killed_dask_worker(tmp_path, cluster):
     killed = []
 
     def kill_one():
+        # 2 rows come after about 1 s: 60 s is far more than ten times that  # hang guard
         deadline = time.time() + 60
         while time.time() < deadline and (not out.exists() or len(sweeps.read_table(out)) < 2):
             time.sleep(0.05)
@@ -194,7 +248,7 @@ def test_a_cell_whose_process_dies_is_a_failed_row():
     worker.start()
     time.sleep(0.3)   # the child is running the cell now (minutes of work)
     os.kill(runner.proc.pid, signal.SIGKILL)   # as a crash in C would end it
-    worker.join(30)
+    worker.join(30)  # the killed child's pipe closes at once  # hang guard
     row, = answer
     assert row["status"] == FAILED and row["failure"] == "process"
     assert "exit status -9" in row["message"]
