@@ -23,7 +23,7 @@ import time
 import warnings
 
 from .errors import (EngineMemoryError, FormatError, InvalidParameterError, NumericalError,
-                     OutputError, SPHError)
+                     OutputError, SPHError, show_warning)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -463,12 +463,6 @@ SCRIPTS = {"plot": "plot a TSV file (sphpy.pictures.plot; --help for its options
 MODULES = {"plot": "pictures.plot", "figures": "pictures.figures", "sweep": "studies.sweeps"}
 
 
-def _show_warning(message, category, filename, lineno, file=None, line=None):
-    """Each line of a warning as one line `sphpy: warning: ...` on stderr."""
-    for text in str(message).splitlines() or [""]:
-        print(f"sphpy: warning: {text}", file=sys.stderr if file is None else file)
-
-
 def _parser():
     parser = _Parser(prog="sphpy", description=__doc__.split("\n\n")[0])
     sub = parser.add_subparsers(dest="name", required=True, parser_class=_Parser)
@@ -485,7 +479,7 @@ def main(argv=None):
         return importlib.import_module(f".{module}", __package__).main(argv[1:])
     args = _parser().parse_args(argv)
     with warnings.catch_warnings():
-        warnings.showwarning = _show_warning
+        warnings.showwarning = show_warning
         if getattr(args, "quiet", False):
             warnings.simplefilter("ignore")
         try:

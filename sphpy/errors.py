@@ -6,9 +6,12 @@ fails numerically is a `NumericalError` (also a `RuntimeError`) that carries
 the simulation time, the particle index and the quantity that failed.  Each
 class's `code` is the library's own status code (GSL's), read from the
 compiled engine; without it (the numpy twin alone) the codes are None.
+`show_warning` is how the command-line front ends print a warning.
 """
 
 from __future__ import annotations
+
+import sys
 
 try:
     from ._libsph import lib as _lib
@@ -95,3 +98,9 @@ class EngineMemoryError(SPHError, MemoryError):
     """The engine could not allocate its particles."""
 
     code = _status("GSL_ENOMEM")
+
+
+def show_warning(message, category, filename, lineno, file=None, line=None):
+    """Each line of a warning as one line `sphpy: warning: ...` on stderr (a `warnings.showwarning`)."""
+    for text in str(message).splitlines() or [""]:
+        print(f"sphpy: warning: {text}", file=sys.stderr if file is None else file)

@@ -189,7 +189,7 @@ def _clock_of_quarter_seconds(monkeypatch):
     """Simulation.run's progress clock advancing 0.25 s at each reading (one
     at the start, one after each step): the bar is due every 4th step."""
     import itertools
-    from sphpy import simulation
+    from sphpy.engine import simulation
     readings = itertools.count()
     monkeypatch.setattr(simulation, "_progress_clock", lambda: next(readings) * 0.25)
 

@@ -48,7 +48,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from .. import exact
-from ..errors import FormatError, InvalidParameterError, SPHError
+from ..errors import FormatError, InvalidParameterError, SPHError, show_warning
 from ..io import TsvData, read_tsv
 
 __all__ = ["plot_file", "animate_file", "make_figure", "exact_profiles", "energy_series", "main"]
@@ -604,10 +604,9 @@ def main(argv=None, prog="sphpy plot") -> int:
     if (args.left is None) != (args.right is None) or (args.x0 is not None and args.left is None):
         parser.error("--left and --right go together (and --x0 needs them)")
     states = dict(left=args.left, right=args.right, x0=args.x0)
-    from .cli import _show_warning
     try:
         with warnings.catch_warnings():
-            warnings.showwarning = _show_warning  # one line each, as `sphpy run`'s
+            warnings.showwarning = show_warning  # one line each, as `sphpy run`'s
             if args.gif:
                 written = animate_file(args.file, out=args.out, **states)
             else:
