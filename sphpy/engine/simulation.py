@@ -24,6 +24,8 @@ import numpy as np
 from ..errors import EngineMemoryError, InvalidParameterError, SPHError
 from ..io import EnergyLogWriter, TsvWriter, energy_log_path, read_tsv, run_header
 from . import twin
+from .parameters import (as_written, check_array, check_choice, check_count, check_eta, check_number, check_state,
+                         invalid, largest_h)
 
 def _names(registry, twin):
     """A registry's names: the C engine's (its registry is the one list),
@@ -52,7 +54,7 @@ def scene_defaults(name: str) -> dict:
     domain ``(lo, hi)`` the scene is compared with its solution in (None: the
     whole box).  Read from the C engine's scene table, or without the compiled
     engine from the twin's."""
-    _choice("scene", name, SCENES)
+    check_choice("scene", name, SCENES)
     try:
         from .c_engine import scene_defaults as c_defaults
     except ImportError:
@@ -69,113 +71,6 @@ def _scene_states(name):
     except ImportError:
         return (None, None, None) if name == "riemann" else None
     return scene_states(name)
-
-
-def _state(name, value):
-    """A Riemann state (rho, v, P): rho > 0, P >= 0, all finite (14.7)."""
-    rule = "(rho, v, P): three finite numbers, rho > 0 and P >= 0"
-    if isinstance(value, (str, bytes)):
-        raise _bad(name, value, rule)
-    try:
-        state = tuple(value)
-    except TypeError:
-        raise _bad(name, value, rule) from None
-    if len(state) != 3 or not all(isinstance(v, numbers.Real) and not isinstance(v, bool)
-                                  for v in state):
-        raise _bad(name, value, rule)
-    rho, v, P = (float(s) for s in state)
-    if not (all(map(math.isfinite, (rho, v, P))) and rho > 0 and P >= 0):
-        raise _bad(name, value, rule)
-    return (rho, v, P)
-
-
-def _show(value):
-    """A value as the user would write it (plain numbers, not np.float64(...))."""
-    if isinstance(value, (np.floating, np.integer)):
-        value = value.item()
-    return repr(value)
-
-
-def _bad(name, value, rule):
-    return InvalidParameterError(f"invalid {name}={_show(value)}: must be {rule}")
-
-
-def _choice(name, value, choices):
-    if not isinstance(value, str) or value not in choices:
-        raise _bad(name, value, "one of " + ", ".join(choices))
-    return value
-
-
-def _number(name, value, low=None, low_open=False, high=None, optional=False):
-    if optional and value is None:
-        return None
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise _bad(name, value, "a real number")
-    value = float(value)
-    ok = math.isfinite(value)
-    if ok and low is not None:
-        ok = value > low if low_open else value >= low
-    if ok and high is not None:
-        ok = value <= high
-    if not ok:
-        rule = "finite"
-        if low is not None:
-            rule += f" and {'>' if low_open else '>='} {low:g}"
-        if high is not None:
-            rule += f" and <= {high:g}"
-        raise _bad(name, value, rule)
-    return value
-
-
-def _count(name, value, low, optional=False):
-    if optional and value is None:
-        return None
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise _bad(name, value, "an integer")
-    if value < low:
-        raise _bad(name, value, f"an integer >= {low}")
-    return int(value)
-
-
-def _array(name, value, n=None):
-    try:
-        dtype = np.asarray(value).dtype
-    except (TypeError, ValueError):
-        raise _bad(name, "<array>", "an array of real numbers") from None
-    if dtype.kind not in "iuf":
-        raise InvalidParameterError(f"invalid {name}: dtype {dtype} is not a real number type")
-    array = np.array(value, dtype=np.float64, copy=True)
-    if array.ndim != 1 or array.size == 0:
-        raise InvalidParameterError(f"invalid {name}: must be a non-empty 1-D array, got shape {array.shape}")
-    if n is not None and array.size != n:
-        raise InvalidParameterError(f"invalid {name}: length {array.size}, expected {n} (the length of x)")
-    bad = np.flatnonzero(~np.isfinite(array))
-    if bad.size:
-        raise InvalidParameterError(f"invalid {name}: non-finite value {_show(array[bad[0]])} at index {bad[0]}")
-    return array
-
-
-def _h_cap(width, boundary, kernel):
-    """The largest h the box admits: a support reaches one image per end at
-    most, R h <= L (walls) or L/2 (periodic) (docs/physics.md 12)."""
-    return width * (0.5 if boundary == "periodic" else 1.0) / twin.KERNELS[kernel].support
-
-
-def _eta(eta, n, kernel, smoothing_length):
-    """eta > 0 and, for a variable h, at most 3 N sigma w(0): a support sees each
-    particle at most three times (itself and one image per end) and w <= w(0), so
-    h rho_a <= 3 sigma w(0) M, while the heaviest particle (m_a >= M/N) needs
-    h rho_a = eta m_a; above the bound no h solves it, and the scenes' lattice sums
-    (about R eta terms each) would first exhaust time and memory (csrc/sph_sim.c
-    eta_max)."""
-    eta = _number("eta", eta, 0.0, low_open=True)
-    K = twin.KERNELS[kernel]
-    bound = 3.0 * n * K.sigma * float(K.w(0.0))
-    if smoothing_length is None and not eta <= bound:
-        raise _bad("eta", eta, f"at most {bound:g} (3 N sigma w(0) for N = {n} and the "
-                   f"{kernel} kernel), above which no h solves h = eta m / rho for the "
-                   "heaviest particle")
-    return eta
 
 
 # What the numpy twin holds per particle at its peak, rounded up: measured
@@ -255,11 +150,11 @@ class Simulation:
                  max_order_changes: int | None = None, left=None, right=None,
                  x0: float | None = None, viscosity: str = "fixed",
                  alpha_min: float = 0.1):
-        self.scene = _choice("scene", scene, SCENES)
+        self.scene = check_choice("scene", scene, SCENES)
         declared = scene_defaults(scene)
         self._end_time = declared["end_time"]
         self._dump_interval = declared["end_time"] / 100
-        params = self._check(n=_count("n", n, 1), scene=scene, width=width, eos=eos,
+        params = self._check(n=check_count("n", n, 1), scene=scene, width=width, eos=eos,
                              gamma=gamma, integrator=integrator,
                              smoothing_length=smoothing_length,
                              timestep=timestep, alpha=alpha, beta=beta,
@@ -316,7 +211,7 @@ class Simulation:
         if isinstance(frame, bool) or not isinstance(frame, numbers.Integral) or \
                 not -data.n_frames <= frame < data.n_frames:
             raise InvalidParameterError(
-                f"invalid frame={_show(frame)}: {data.path} has {data.n_frames} complete "
+                f"invalid frame={as_written(frame)}: {data.path} has {data.n_frames} complete "
                 "frame(s)")
         header = data.header
         scene = header.get("init", "custom")
@@ -349,30 +244,33 @@ class Simulation:
         return self
 
     def _from_arrays(self, x, v, u, m, width, boundary, params, restart=None):
-        x = _array("x", x)
-        arrays = dict(x=x, v=_array("v", v, x.size), u=_array("u", u, x.size),
-                      m=_array("m", m, x.size))
+        x = check_array("x", x)
+        arrays = dict(x=x, v=check_array("v", v, x.size), u=check_array("u", u, x.size),
+                      m=check_array("m", m, x.size))
         params = self._check(n=x.size, scene=self.scene,
-                             boundary=_choice("boundary", boundary, BOUNDARIES),
+                             boundary=check_choice("boundary", boundary, BOUNDARIES),
                              width=width, **params)
         half = 0.5 * params["width"]
         step = np.diff(x)
         if np.any(step < 0):
             i = _first(step < 0) + 1
-            raise InvalidParameterError(f"invalid x: not sorted (x[{i}] = {_show(x[i])} < x[{i - 1}] = {_show(x[i - 1])})")
+            raise InvalidParameterError(f"invalid x: not sorted (x[{i}] = {as_written(x[i])} "
+                                        f"< x[{i - 1}] = {as_written(x[i - 1])})")
         if np.any(step == 0):
             i = _first(step == 0) + 1
-            raise InvalidParameterError(f"invalid x: x[{i - 1}] = x[{i}] = {_show(x[i])} (two particles at one position)")
+            raise InvalidParameterError(f"invalid x: x[{i - 1}] = x[{i}] = {as_written(x[i])} "
+                                        "(two particles at one position)")
         outside = (x < -half) | (x >= half) if boundary == "periodic" else (x <= -half) | (x >= half)
         if np.any(outside):
             i = _first(outside)
             raise InvalidParameterError(
-                f"invalid x: x[{i}] = {_show(x[i])} is not strictly inside the box "
+                f"invalid x: x[{i}] = {as_written(x[i])} is not strictly inside the box "
                 f"(-{half:g}, {half:g}) (a particle on a wall is its own mirror image)")
         for name, rule, bad in (("m", "> 0", arrays["m"] <= 0), ("u", ">= 0", arrays["u"] < 0)):
             if np.any(bad):
                 i = _first(bad)
-                raise InvalidParameterError(f"invalid {name}: {name}[{i}] = {_show(arrays[name][i])}, must be {rule}")
+                raise InvalidParameterError(f"invalid {name}: {name}[{i}] = {as_written(arrays[name][i])}, "
+                                            f"must be {rule}")
         self._start(arrays, params, restart)
 
     @staticmethod
@@ -386,54 +284,54 @@ class Simulation:
         # or "custom") have the report's, uniform's (csrc/sph_sim.c resolves
         # them against the restart's stand-in scene, uniform, the same way).
         declared = scene_defaults(scene if scene in SCENES else "uniform")
-        width = _number("width", declared["width"] if width is None else width, 0.0,
+        width = check_number("width", declared["width"] if width is None else width, 0.0,
                         low_open=True)
-        alpha = _number("alpha", alpha, 0.0)
-        viscosity = _choice("viscosity", viscosity, VISCOSITIES)
+        alpha = check_number("alpha", alpha, 0.0)
+        viscosity = check_choice("viscosity", viscosity, VISCOSITIES)
         # Under "fixed" alpha_min is not used, and alpha may be below it.
-        alpha_min = _number("alpha_min", alpha_min, 0.0,
+        alpha_min = check_number("alpha_min", alpha_min, 0.0,
                             high=None if viscosity == "fixed" else alpha)
-        kernel = _choice("kernel", kernel, KERNELS)
+        kernel = check_choice("kernel", kernel, KERNELS)
         if boundary is None:
             boundary = declared["boundary"]
-        h_cap = _h_cap(width, boundary, kernel)
+        h_cap = largest_h(width, boundary, kernel)
         states = _scene_states(scene) if scene in SCENES else None
         if states is None:
             for name, value in (("left", left), ("right", right), ("x0", x0)):
                 if value is not None:
                     raise InvalidParameterError(
-                        f"invalid {name}={_show(value)}: the states are for the riemann scene "
+                        f"invalid {name}={as_written(value)}: the states are for the riemann scene "
                         f"only, not for scene {scene or 'custom'!r}")
         else:
-            left = states[0] if left is None else _state("left", left)
-            right = states[1] if right is None else _state("right", right)
+            left = states[0] if left is None else check_state("left", left)
+            right = states[1] if right is None else check_state("right", right)
             x0 = states[2] if x0 is None else x0
             if x0 is not None:
                 half = 0.5 * width
-                x0 = _number("x0", x0)
+                x0 = check_number("x0", x0)
                 if not -half < x0 < half:
-                    raise _bad("x0", x0, f"strictly inside the box ({-half:g}, {half:g})")
+                    raise invalid("x0", x0, f"strictly inside the box ({-half:g}, {half:g})")
         return dict(
             n=n, width=width, boundary=boundary, left=left, right=right, x0=x0,
-            amplitude=_number("amplitude", amplitude, -1.0, low_open=True, high=1.0),
-            eos=_choice("eos", declared["eos"] if eos is None else eos, EOSES),
-            gamma=_number("gamma", declared["gamma"] if gamma is None else gamma, 1.0,
+            amplitude=check_number("amplitude", amplitude, -1.0, low_open=True, high=1.0),
+            eos=check_choice("eos", declared["eos"] if eos is None else eos, EOSES),
+            gamma=check_number("gamma", declared["gamma"] if gamma is None else gamma, 1.0,
                           low_open=True),
-            integrator=_choice("integrator", integrator, INTEGRATORS),
-            kernel=kernel, mass=_choice("mass", mass, MASS_RULES),
-            smoothing_length=_number("smoothing_length", smoothing_length, 0.0,
+            integrator=check_choice("integrator", integrator, INTEGRATORS),
+            kernel=kernel, mass=check_choice("mass", mass, MASS_RULES),
+            smoothing_length=check_number("smoothing_length", smoothing_length, 0.0,
                                      low_open=True, high=h_cap, optional=True),
-            timestep=_number("timestep", timestep, 0.0, low_open=True, optional=True),
+            timestep=check_number("timestep", timestep, 0.0, low_open=True, optional=True),
             alpha=alpha, viscosity=viscosity, alpha_min=alpha_min,
-            beta=_number("beta", beta, 0.0),
-            alpha_u=_number("alpha_u", alpha_u, 0.0),
-            eta=_eta(eta, n, kernel, smoothing_length),
-            cfl=_number("cfl", cfl, 0.0, low_open=True),
-            cs=_number("cs", cs, 0.0, low_open=True),
-            engine=_choice("engine", engine, ENGINES),
-            dt_min=_number("dt_min", dt_min, 0.0),
-            max_steps=_count("max_steps", max_steps, 1, optional=True),
-            max_order_changes=_count("max_order_changes", max_order_changes, 1, optional=True),
+            beta=check_number("beta", beta, 0.0),
+            alpha_u=check_number("alpha_u", alpha_u, 0.0),
+            eta=check_eta(eta, n, kernel, smoothing_length),
+            cfl=check_number("cfl", cfl, 0.0, low_open=True),
+            cs=check_number("cs", cs, 0.0, low_open=True),
+            engine=check_choice("engine", engine, ENGINES),
+            dt_min=check_number("dt_min", dt_min, 0.0),
+            max_steps=check_count("max_steps", max_steps, 1, optional=True),
+            max_order_changes=check_count("max_order_changes", max_order_changes, 1, optional=True),
         )
 
     def _start(self, arrays, params, restart=None):
@@ -580,11 +478,11 @@ class Simulation:
         adaptive one; clipped to end exactly at `t_stop`).  Returns the step
         taken.  A failure raises `NumericalError` (or a subclass) and leaves
         the state of before the step."""
-        dt = _number("dt", dt, 0.0, low_open=True, optional=True)
+        dt = check_number("dt", dt, 0.0, low_open=True, optional=True)
         if isinstance(t_stop, bool) or not isinstance(t_stop, numbers.Real):
-            raise _bad("t_stop", t_stop, "a real number")
+            raise invalid("t_stop", t_stop, "a real number")
         if not t_stop > self.t:
-            raise _bad("t_stop", t_stop, f"> t = {self.t!r}")
+            raise invalid("t_stop", t_stop, f"> t = {self.t!r}")
         return self._live.step(dt, t_stop)
 
     def density(self, from_scratch: bool = False, h0: float | None = None) -> None:
@@ -596,7 +494,7 @@ class Simulation:
         starts from h0 = eta L/N), else the guess a simulation starts from,
         eta times each particle's local spacing.  With a fixed h both are the
         kernel sum."""
-        h0 = _number("h0", h0, 0.0, low_open=True, optional=True)
+        h0 = check_number("h0", h0, 0.0, low_open=True, optional=True)
         if h0 is not None and not from_scratch:
             raise InvalidParameterError("h0 needs from_scratch=True")
         self._live.density(from_scratch=bool(from_scratch), h0=h0)
@@ -640,24 +538,24 @@ class Simulation:
             until = self._end_time
             if dump_interval is None and output is not None:
                 dump_interval = self._dump_interval
-        until = _number("until", until)
+        until = check_number("until", until)
         t0 = self.t
         if not until >= t0:
-            raise _bad("until", until, f">= t = {t0!r}")
+            raise invalid("until", until, f">= t = {t0!r}")
         if output is None and dump_interval is None:
             interval, times = until - t0, ([until] if until > t0 else [])
         else:
-            interval = _number("dump_interval", 0.01 if dump_interval is None else dump_interval,
+            interval = check_number("dump_interval", 0.01 if dump_interval is None else dump_interval,
                                0.0, low_open=True)
             try:
                 times = twin.dump_times(t0, until, interval)
             except InvalidParameterError:
                 raise InvalidParameterError(
-                    f"invalid until={_show(until)} with dump_interval={_show(interval)}: more "
+                    f"invalid until={as_written(until)} with dump_interval={as_written(interval)}: more "
                     f"than 1e8 dumps") from None
         fixed = self._params["timestep"]
         if fixed is not None and timestep_stalls(fixed, t0, until):
-            raise _bad("timestep", fixed, f"large enough to go from t = {t0!r} to {until!r} "
+            raise invalid("timestep", fixed, f"large enough to go from t = {t0!r} to {until!r} "
                        "(t + dt == t on the way)")
         if progress is None:
             progress = sys.stderr.isatty()
@@ -667,7 +565,7 @@ class Simulation:
             try:
                 output = os.fsdecode(os.fspath(output))
             except TypeError:
-                raise _bad("output", output, "a path (str, bytes or os.PathLike)") from None
+                raise invalid("output", output, "a path (str, bytes or os.PathLike)") from None
         writer = None if output is None else self._writer(output, until, interval)
         bar = None
         if progress and times:
@@ -743,7 +641,7 @@ def _restart_twin(engine, h, t, alpha):
         alpha = np.asarray(alpha, dtype=np.float64)
         if not np.all(np.isfinite(alpha)):
             i = _first(~np.isfinite(alpha))
-            raise InvalidParameterError(f"invalid alpha (finite): {_show(alpha[i])} at particle {i}")
+            raise InvalidParameterError(f"invalid alpha (finite): {as_written(alpha[i])} at particle {i}")
         engine.alpha[:] = np.clip(alpha, engine.alpha_min, engine.alpha_max)
     if engine.smoothing_length is None:
         cap = engine.width / engine.kernel.support
