@@ -637,8 +637,12 @@ def test_binary_energy_log_beside_odd_names(run_binary, tmp_path, name, log):
     assert sphpy.io.read_energy_log(tmp_path / log)["t"][-1] == 0.01
 
 
+# (1.0, 1e-8), the limit of 1e8 dumps, holds two lists of 1e8 floats (about 7 GB,
+# 2.5 minutes): a slow study; 1e6 dumps compare the times at large k in a second,
+# and the C count at the limit is tests/c/test_engine.c's.
 @pytest.mark.parametrize("span,interval", [(0.2, 0.01), (0.0, 0.01), (0.005, 0.01), (1.0, 0.3),
-                                           (1.0, 1e-8), (0.1 + 0.2, 0.1)])
+                                           (1.0, 1e-6), pytest.param(1.0, 1e-8, marks=pytest.mark.slow),
+                                           (0.1 + 0.2, 0.1)])
 def test_dump_schedule_is_the_c_one(span, interval):
     """The twin's dump times (sphpy.reference.dump_times, used by Simulation)
     against the C engine's sph_dump_count / sph_dump_time."""
@@ -647,3 +651,12 @@ def test_dump_schedule_is_the_c_one(span, interval):
     count = lib.sph_dump_count(span, interval)
     c_times = [lib.sph_dump_time(k, span, interval) for k in range(1, count)] + ([span] if count else [])
     assert dump_times(0.0, span, interval) == c_times
+
+
+def test_dump_schedule_refuses_just_above_1e8_dumps_as_the_c_one():
+    """1.01e8 dumps: both refuse (the cheap side of the limit; 1e8 itself is the slow case above)."""
+    from sphpy._libsph import lib
+    from sphpy.reference import dump_times
+    assert lib.sph_dump_count(1.0, 0.99e-8) == -1
+    with pytest.raises(sphpy.InvalidParameterError, match="more than 100000000 dumps"):
+        dump_times(0.0, 1.0, 0.99e-8)
