@@ -638,7 +638,7 @@ def test_binary_energy_log_beside_odd_names(run_binary, tmp_path, name, log):
 
 
 # (1.0, 1e-8), the limit of 1e8 dumps, holds two lists of 1e8 floats (about 7 GB,
-# 2.5 minutes): a slow study; 1e6 dumps compare the times at large k in a second,
+# 2.5 minutes on a loaded machine): a slow study; 1e6 dumps compare the times at large k in a second,
 # and the C count at the limit is tests/c/test_engine.c's.
 @pytest.mark.parametrize("span,interval", [(0.2, 0.01), (0.0, 0.01), (0.005, 0.01), (1.0, 0.3),
                                            (1.0, 1e-6), pytest.param(1.0, 1e-8, marks=pytest.mark.slow),
