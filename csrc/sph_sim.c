@@ -518,6 +518,12 @@ static int setup(sph_sim **out, const sph_params *par, sph_error_record *err) {
   *out = NULL;
   int status = sph_params_check(par, err);
   if (status) return status;
+  const int fixed_threads = sph_tuner_fixed_threads();
+  if (fixed_threads < 0)
+    return sph_error(err, GSL_EINVAL,
+                     "invalid SPH_THREADS = \"%s\" in the environment: must "
+                     "be a whole number from 1 to %d (or unset)",
+                     getenv("SPH_THREADS"), SPH_THREADS_MAX);
   const double need = sph_sim_memory(par), have = physical_memory();
   if (have > 0.0 && need > have)
     return sph_error(err, GSL_ENOMEM,
@@ -550,6 +556,10 @@ static int setup(sph_sim **out, const sph_params *par, sph_error_record *err) {
   if (sim->p->alpha != NULL)
     for (size_t a = 0; a < par->n; a++) sim->p->alpha[a] = par->alpha;
   sph_tuner_init(&sim->tuner, sph_threads(sim->p), sph_cpu_usage_now, now());
+  if (fixed_threads > 0) { /* from the first evaluation on */
+    sim->p->threads = fixed_threads;
+    sph_tuner_fix(&sim->tuner, fixed_threads);
+  }
   *out = sim;
   return GSL_SUCCESS;
 }

@@ -5,6 +5,7 @@
 #include "sph_tuner.h"
 
 #include <stdio.h>
+#include <stdlib.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -66,8 +67,19 @@ void sph_tuner_init(sph_tuner *t, int max, sph_usage_clock usage, double now) {
   t->probing = 0;
   t->average[0] = t->average[1] = 0.0; /* 0: not yet measured */
   t->usage = usage;
+  t->fixed = 0;
   start_window(t, now);
 }
+
+int sph_tuner_fixed_threads(void) {
+  const char *text = getenv("SPH_THREADS");
+  if (text == NULL || *text == '\0') return 0;
+  char *end;
+  const long n = strtol(text, &end, 10);
+  return *end == '\0' && n >= 1 && n <= SPH_THREADS_MAX ? (int)n : -1;
+}
+
+void sph_tuner_fix(sph_tuner *t, int threads) { t->fixed = threads; }
 
 /* 0 (one thread) or 1 (max): the lower average; one thread until both are
  * known. */
@@ -83,6 +95,7 @@ static int side(const sph_tuner *t) {
 }
 
 int sph_tuner_threads(const sph_tuner *t) {
+  if (t->fixed) return t->fixed;
   return t->max == 1 || side(t) == 0 ? 1 : t->max;
 }
 
@@ -121,7 +134,7 @@ static void end_period(sph_tuner *t) {
 }
 
 void sph_tuner_record(sph_tuner *t, double seconds, double now) {
-  if (t->max == 1) return;
+  if (t->max == 1 || t->fixed) return;
   if (now - t->window_wall > WINDOW_MAX) start_window(t, now);
   /* A probe's count was last timed a period or more ago: its average
    * starts again from the probe. */

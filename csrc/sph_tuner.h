@@ -24,6 +24,13 @@
  * which may include the first evaluation, shows the cores free.  Results
  * do not depend on the thread count (bit for bit), so switching changes
  * nothing but speed.
+ *
+ * SPH_THREADS = n in the environment fixes the count instead: every step
+ * on n threads (loops over fewer than SPH_PARALLEL_MIN particles still on
+ * one), whatever OMP_NUM_THREADS and the load, nothing timed or probed.
+ * It is for the tests that compare thread counts (on a busy machine the
+ * tuner keeps every step on one, and they would test nothing) and for
+ * timing a given count.
  */
 #ifndef SPH_TUNER_H
 #define SPH_TUNER_H
@@ -45,6 +52,7 @@ int sph_cpu_usage_now(sph_cpu_usage *now);
 
 typedef struct {
   int max;           /* threads allowed (1: nothing to tune) */
+  int fixed;         /* SPH_THREADS's count, or 0: the tuner chooses */
   long period, step; /* this period's length, the step within it */
   int last_choice;   /* the better count at the end of the last period */
   int probing;       /* this step is a probe of the other count */
@@ -59,6 +67,14 @@ typedef struct {
  * (sph_cpu_usage_now; another for tests), its window starting at wall
  * time `now` (seconds, any origin). */
 void sph_tuner_init(sph_tuner *t, int max, sph_usage_clock usage, double now);
+
+/* The count that SPH_THREADS fixes: 0 when it is unset or empty, -1 when it
+ * is not a whole number from 1 to SPH_THREADS_MAX. */
+#define SPH_THREADS_MAX 1024
+int sph_tuner_fixed_threads(void);
+
+/* Every step on `threads` threads from now on (SPH_THREADS). */
+void sph_tuner_fix(sph_tuner *t, int threads);
 
 /* Threads for the next step. */
 int sph_tuner_threads(const sph_tuner *t);

@@ -310,36 +310,46 @@ THREADS_SCRIPT = """
 import sys, numpy as np, sphpy
 sim = sphpy.Simulation("shock_tube", n=19998, eos="ideal")
 threads = []
-for _ in range(200):  # the tuner probes 2 threads after 50 ms (about 50 steps) on 1
+for _ in range(50):
     sim.step()
     threads.append(sim.threads)
 np.save(sys.argv[1], np.concatenate([sim.x, sim.v, sim.u, sim.rho, sim.h, sim.dvdt, sim.dudt]))
-print(max(threads))
+print(min(threads), max(threads))
 """
 
 
 def assert_same_bits_on_1_and_2_threads(tmp_path, script):
-    """Run `script` (it saves its arrays to argv[1] and prints the threads of
-    its last step) with OMP_NUM_THREADS = 1 and 2: the same bits."""
+    """Run `script` (it saves its arrays to argv[1] and prints the fewest and
+    the most threads its steps ran on) with SPH_THREADS = 1 and 2: the same
+    bits.  SPH_THREADS fixes the count of every step, which the tuner would
+    otherwise keep at one while the other core is busy (csrc/sph_tuner.h):
+    this runs two threads whatever the load."""
     results = {}
     for threads in (1, 2):
         out = tmp_path / f"t{threads}.npy"
-        env = dict(os.environ, OMP_NUM_THREADS=str(threads))
+        env = dict(os.environ, SPH_THREADS=str(threads))
         result = subprocess.run([sys.executable, "-c", script, str(out)], env=env,
                                 capture_output=True, text=True, timeout=300)
         assert result.returncode == 0, result.stderr
-        if int(result.stdout) < threads:
-            # The tuner tries more threads only while the other core is seen idle
-            # (csrc/sph_tuner.h; its choices are tested in tests/c/test_engine.c).
-            pytest.skip("the other core was busy throughout: no step ran on 2 threads")
+        assert result.stdout.split() == [str(threads)] * 2, result.stdout
         results[threads] = np.load(out)
     np.testing.assert_array_equal(results[1], results[2])
 
 
 def test_threads_give_bit_identical_results(tmp_path):
     """N = 19998 (the parallel loops start at 4096) on 2 threads against 1:
-    the same bits, whichever count the tuner picks for each step."""
+    the same bits."""
     assert_same_bits_on_1_and_2_threads(tmp_path, THREADS_SCRIPT)
+
+
+@pytest.mark.parametrize("value", ["0", "two", "2.5", "-1", "1025"])
+def test_a_bad_thread_count_is_refused(run_binary, value, monkeypatch):
+    monkeypatch.setenv("SPH_THREADS", value)
+    with pytest.raises(InvalidParameterError, match=f'SPH_THREADS = "{value}"'):
+        sphpy.Simulation("uniform", n=10)
+    result = run_binary("-N", "10", "-t", "0.01", "-q", "-f", "a.tsv")
+    assert result.returncode == 2 and result.stderr.count("\n") == 1
+    assert f'SPH_THREADS = "{value}"' in result.stderr
 
 
 def test_rollback_after_a_sort_that_gave_up():

@@ -386,12 +386,12 @@ def test_colliding_streams_plateau_with_a_switch(viscosity):
 THREADS_SCRIPT = """
 import sys, numpy as np, sphpy
 sim = sphpy.Simulation("shock_tube", n=19998, eos="ideal", viscosity="cd10")
-threads = set()
-for _ in range(200):  # the tuner probes 2 threads after 50 ms (about 50 steps) on 1
+threads = []
+for _ in range(50):
     sim.step()
-    threads.add(sim.threads)
+    threads.append(sim.threads)
 np.save(sys.argv[1], np.concatenate([sim.x, sim.v, sim.u, sim.alpha, sim.dalphadt]))
-print(max(threads))
+print(min(threads), max(threads))
 """
 
 

@@ -516,6 +516,12 @@ static void test_tuner(void) {
   two = run_tuner(&t, 1000, 0.010, 0.006, 0, &now, &last);
   gsl_test(two < 1000 - 5 - 6, "tuner, 4 threads on 2 cores: on %ld of 1000",
            two);
+  /* SPH_THREADS's count: every step on it, however much faster one thread
+   * is and however busy the other core. */
+  sph_tuner_init(&t, 2, fake_usage, now);
+  sph_tuner_fix(&t, 2);
+  two = run_tuner(&t, 100, 0.010, 0.040, 1, &now, &last);
+  gsl_test(two != 100, "tuner, fixed at two threads: on %ld of 100", two);
   /* One thread allowed: nothing to tune. */
   sph_tuner_init(&t, 1, fake_usage, now);
   two = run_tuner(&t, 100, 0.010, 0.006, 0, &now, &last);
