@@ -24,6 +24,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+import machine
+
 ROOT = Path(__file__).resolve().parent.parent
 STEPS = ROOT / "build" / "bench_steps"
 PASSES = [  # (pass, symbols)
@@ -95,6 +97,7 @@ def main(argv=None):
     steps = args.binary or STEPS
     lines = [f"# bench/profile.py: Sod gamma 1.4, cubic spline, eta 1.2, variable h, "
              f"one thread, N = {args.n}",
+             "# " + machine.line(machine.describe(steps)),
              "# " + subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()]
     for integrator in ("rk2", "leapfrog"):
         with tempfile.TemporaryDirectory() as tmp:

@@ -4,6 +4,7 @@ and the time to reach an accuracy.
     .venv/bin/python bench/run.py            # or: make bench
     .venv/bin/python bench/run.py --quick    # N up to 1e5, 3 repeats, no 1e7
     .venv/bin/python bench/run.py --tiny     # seconds: the script's own test
+    .venv/bin/python bench/run.py --compare REV [--ours BINARY ...]   # against commit REV
 
 Prints a table of each measurement and writes them all to
 bench/results/bench-<date>.json and bench/results/latest.json:
@@ -32,13 +33,22 @@ process of its own, with OMP_NUM_THREADS set to its thread count; the
 repeats run in rounds, one repeat of every case per round, so that the slow
 minutes of a shared machine fall on all cases alike.  The JSON keeps every
 repeat ("all") besides the median and the minimum.
+
+Every table and results file names the machine: the CPU model, its vector
+flags and the version of the density and pair walks that ran (AVX-512, AVX2
+or baseline x86-64: the dispatch's choice, bench/machine.py).
+
+--compare REV builds commit REV beside the working tree and prints the ratio
+of per-step CPU times, this tree's binaries (--ours: build/SPH by default;
+build/versions/SPH-x86-64-v3 and build/versions/SPH-x86-64 are the AVX2 and
+baseline versions alone) over REV's, in interleaved rounds (bench/compare.py),
+into bench/results/compare-<date>.json.
 """
 
 import argparse
 import datetime
 import json
 import os
-import platform
 import statistics
 import subprocess
 import sys
@@ -46,6 +56,9 @@ import tempfile
 import time
 import warnings
 from pathlib import Path
+
+import compare
+import machine
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
@@ -81,8 +94,7 @@ CONFIGURATIONS = {
 }
 
 
-def steps_for(n):
-    return min(200, max(3, int(1e7 / n)))
+steps_for = compare.steps_for
 
 
 # ----------------------------------------------------------------------------
@@ -124,12 +136,6 @@ class BusyCore:
     def __exit__(self, *exc):
         self.proc.kill()
         self.proc.wait()
-
-
-def machine_load():
-    top = subprocess.run(["top", "-bn1"], capture_output=True, text=True).stdout.splitlines()
-    return {"uptime": subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip(),
-            "top": top[:15]}
 
 
 def summary(values):
@@ -194,7 +200,8 @@ def measure_steps(sizes, kernels, repeats, big):
                          "steps_timed": runs[0]["steps"],
                          "cpu_ns": summary([r["cpu_ns"] for r in runs]),
                          "wall_ns": summary([r["wall_ns"] for r in runs]),
-                         "h_sums_per_solve": runs[0]["h_sums_per_solve"]}
+                         "h_sums_per_solve": runs[0]["h_sums_per_solve"],
+                         "walks": runs[0]["walks"]}
                 out.append(entry)
                 cpu[n] = entry["cpu_ns"]["median"]
             spread = max(cpu.values()) / min(cpu.values())
@@ -340,9 +347,14 @@ def measure_accuracy(configurations, thresholds, repeats, n_max):
 # The report
 # ----------------------------------------------------------------------------
 
+MACHINE = {}  # machine.describe(), for every table (main sets it)
+
+
 def table(title, header, rows):
     widths = [max(len(str(h)), *(len(str(r[i])) for r in rows)) for i, h in enumerate(header)]
     print(f"\n{title}")
+    if MACHINE:
+        print(f"  [{machine.line(MACHINE)}]")
     print("  " + "  ".join(str(h).rjust(w) for h, w in zip(header, widths)))
     for r in rows:
         print("  " + "  ".join(str(c).rjust(w) for c, w in zip(r, widths)))
@@ -360,9 +372,30 @@ def main(argv=None):
     mode.add_argument("--tiny", action="store_true", help="a few seconds: N = 1e3, 1 repeat")
     mode.add_argument("--accuracy", action="store_true",
                       help="the time-to-accuracy table alone, into accuracy-<date>.json")
+    mode.add_argument("--compare", metavar="REV",
+                      help="per-step CPU time against commit REV (ratios, interleaved rounds)")
+    parser.add_argument("--ours", nargs="+", default=[str(SPH)], metavar="BINARY",
+                        help="--compare: this tree's binaries to time (default build/SPH)")
+    parser.add_argument("--rounds", type=int, default=5, help="--compare: rounds (5)")
+    parser.add_argument("--sizes", type=float, nargs="+", default=[1e4, 1e5],
+                        help="--compare: N (1e4 1e5)")
+    parser.add_argument("--integrators", nargs="+", default=["rk2", "leapfrog"],
+                        help="--compare: integrators (rk2 leapfrog)")
+    parser.add_argument("--kernels", nargs="+", default=["cubic_spline", "wendland_c2"],
+                        help="--compare: kernels (cubic_spline wendland_c2)")
     parser.add_argument("--out", type=Path, default=RESULTS, help="directory of the JSON")
     args = parser.parse_args(argv)
     subprocess.run(["make", "-s", "-C", str(ROOT), "build/SPH", "build/bench_steps"], check=True)
+    MACHINE.update(machine.describe())
+    stamp = datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
+    if args.compare:
+        cases = [(int(n), i, k) for n in args.sizes for i in args.integrators for k in args.kernels]
+        results = compare.compare(args.compare, args.ours, cases, args.rounds, table)
+        args.out.mkdir(parents=True, exist_ok=True)
+        path = args.out / f"compare-{stamp}.json"
+        path.write_text(json.dumps(results, indent=1) + "\n")
+        print(f"\nwrote {path}")
+        return 0
     if args.tiny:
         sizes, kernels, repeats, big, thread_sizes, memory_n = [1000], KERNELS[:1], 1, None, [], 10_000
         configurations, thresholds, n_max = dict(list(CONFIGURATIONS.items())[:1]), THRESHOLDS[:1], 2000
@@ -373,19 +406,17 @@ def main(argv=None):
         sizes, kernels, repeats, big, thread_sizes, memory_n = [10**3, 10**4, 10**5, 10**6], KERNELS, 5, 10**7, [10**5, 10**6], 10**6
         configurations, thresholds, n_max = CONFIGURATIONS, THRESHOLDS, 20_000
     started = time.time()
-    stamp = datetime.datetime.now().strftime("%Y%m%d-%H%M%S")
     if args.accuracy:
-        results = {"load_before": machine_load(),
+        results = {"machine": MACHINE, "load_before": machine.load(),
                    "accuracy": measure_accuracy(CONFIGURATIONS, THRESHOLDS, 5, 20_000),
-                   "load_after": machine_load(), "seconds": time.time() - started}
+                   "load_after": machine.load(), "seconds": time.time() - started}
         args.out.mkdir(parents=True, exist_ok=True)
         path = args.out / f"accuracy-{stamp}.json"
         path.write_text(json.dumps(results, indent=1) + "\n")
         print(f"\nwrote {path} ({results['seconds']:.0f} s)")
         return 0
-    results = {"machine": {"python": sys.version.split()[0], "platform": platform.platform(),
-                           "processor": platform.processor(), "cpus": os.cpu_count(),
-                           "load_before": machine_load()},
+    results = {"machine": {**MACHINE, "python": sys.version.split()[0],
+                           "load_before": machine.load()},
                "protocol": {"repeats": repeats, "statistic": "median",
                             "step_counts": {str(n): steps_for(n) for n in sizes}}}
     results["density"] = measure_density([n for n in (100, *sizes) if n <= 10**6], repeats)
@@ -393,7 +424,7 @@ def main(argv=None):
     results["threads"] = measure_threads(thread_sizes, repeats) if thread_sizes else []
     results["memory"] = measure_memory(memory_n)
     results["accuracy"] = measure_accuracy(configurations, thresholds, max(repeats, 5), n_max)
-    results["machine"]["load_after"] = machine_load()
+    results["machine"]["load_after"] = machine.load()
     results["seconds"] = time.time() - started
     args.out.mkdir(parents=True, exist_ok=True)
     for path in (args.out / f"bench-{stamp}.json", args.out / "latest.json"):

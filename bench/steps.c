@@ -4,12 +4,14 @@
  * CPU and wall nanoseconds per particle per step, the kernel sums per h
  * solve in the timed steps (the set-up's solve from scratch left out), the
  * steps' simulated time, the bytes per particle the library allocates
- * (sph_sim_memory) and the process's peak resident memory per particle.
+ * (sph_sim_memory), the process's peak resident memory per particle and
+ * the version of the density and pair walks that ran (sph_walks_version).
  *
  *   build/bench_steps N INTEGRATOR KERNEL STEPS
  */
 #define _DEFAULT_SOURCE /* getrusage, clock_gettime */
 #include "sph.h"
+#include "sph_kernel.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -64,12 +66,12 @@ int main(int argc, char **argv) {
          "\"threads\": %d, \"steps\": %ld, \"cpu_ns\": %.4g, "
          "\"wall_ns\": %.4g, \"h_sums_per_solve\": %.4g, "
          "\"simulated\": %.6g, \"engine_bytes\": %.4g, "
-         "\"peak_rss_bytes\": %.4g}\n",
+         "\"peak_rss_bytes\": %.4g, \"walks\": \"%s\"}\n",
          par.n, par.integrator, par.kernel, sph_sim_threads(sim), steps,
          cpu * per, wall * per,
          (double)(sums - sums0) / (double)(solves - solves0),
          sph_sim_t(sim) - t0, sph_sim_memory(&par) / n,
-         (double)usage.ru_maxrss * 1024.0 / n);
+         (double)usage.ru_maxrss * 1024.0 / n, sph_walks_version());
   sph_sim_free(sim);
   return 0;
 failed:

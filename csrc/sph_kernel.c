@@ -102,6 +102,27 @@ int sph_kernel_eval(const char *name, double q, double *w, double *dw,
   return GSL_SUCCESS;
 }
 
+/* GCC's resolver of the clones tests the same two bits of libgcc's CPU
+ * model as __builtin_cpu_supports("x86-64-v4") and ("x86-64-v3"), in that
+ * order (read in its code with objdump, GCC 12), so this is its choice. */
+const char *sph_walks_version(void) {
+#if defined(SPH_VECTOR_DISPATCH)
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("x86-64-v4")) return "x86-64-v4";
+  if (__builtin_cpu_supports("x86-64-v3")) return "x86-64-v3";
+  return "x86-64";
+#elif defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512DQ__) && \
+    defined(__AVX512VL__)
+  return "x86-64-v4 (one version)";
+#elif defined(__AVX2__) && defined(__FMA__)
+  return "x86-64-v3 (one version)";
+#elif defined(__x86_64__)
+  return "x86-64 (one version)";
+#else
+  return "one version";
+#endif
+}
+
 double sph_kernel_lattice_sum(const sph_kernel_type *K, double s) {
   double w, dw, d2w, sum;
   sph_kernel_w(K, 0.0, &w, &dw, &d2w);

@@ -41,9 +41,16 @@
     defined(__gnu_linux__)
 #define SPH_VECTOR_CLONES \
   __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#define SPH_VECTOR_DISPATCH /* the clones above, one picked at load */
 #else
 #define SPH_VECTOR_CLONES
 #endif
+
+/* Which version of the walks this build runs on this machine, for the
+ * benchmarks' records: "x86-64-v4", "x86-64-v3" or "x86-64" as the
+ * dispatch picks it, or the one version a build without the clones has
+ * ("x86-64-v3 (one version)" for -march=x86-64-v3, "one version" off x86). */
+const char *sph_walks_version(void);
 
 typedef enum {
   SPH_KERNEL_CUBIC_SPLINE,
