@@ -570,8 +570,8 @@ int main(int argc, char **argv) {
   sa.sa_handler = on_sigint;
   sigaction(SIGINT, &sa, NULL);
   int show = !o.quiet && isatty(STDERR_FILENO);
-  status = sph_sim_run(sim, t_end, dump_interval, o.file,
-                       show ? progress : NULL, NULL, &interrupted);
+  status = sph_run(sim, t_end, dump_interval, o.file,
+                   show ? progress : NULL, NULL, &interrupted);
   if (status) {
     if (show) fputc('\n', stderr);
     fprintf(stderr, "SPH: %s%s\n", sph_sim_error(sim)->message,

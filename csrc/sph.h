@@ -1,5 +1,6 @@
 /* sph.h: the public interface of the sphpy engine (what the binary and the
- * Python binding see): simulations, their output, and the error record. */
+ * Python binding see): simulations, their runs and output, and the error
+ * record. */
 #ifndef SPH_H
 #define SPH_H
 
@@ -8,6 +9,7 @@
 #include "sph_kernel.h"
 #include "sph_output.h"
 #include "sph_registry.h"
+#include "sph_run.h"
 #include "sph_scenes.h"
 #include "sph_sim.h"
 

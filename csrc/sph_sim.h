@@ -1,9 +1,8 @@
-/* sph_sim.h: the simulation object: parameters, the particles, the step and
- * run loops and the diagnostics. */
+/* sph_sim.h: the simulation object: parameters, the particles, the steps and
+ * the diagnostics (a run to an end time with its dumps: sph_run.h). */
 #ifndef SPH_SIM_H
 #define SPH_SIM_H
 
-#include <signal.h>
 #include <stddef.h>
 
 #include "sph_error.h"
@@ -12,8 +11,6 @@
 /* A bound on N that keeps every size computation far from overflow; what a
  * machine can hold is checked against its memory (sph_sim_memory). */
 #define SPH_N_MAX 10000000000ULL
-/* The most dumps one run may write (sph_dump_count). */
-#define SPH_DUMPS_MAX 100000000L
 
 /* Parameters a scene declares (docs/physics.md 14.6) are "unset" by
  * default, and then the scene's: width and gamma 0, eos "", the Riemann
@@ -126,7 +123,7 @@ const char *sph_sim_warnings(const sph_sim *sim);
 
 /* The record of the last failure of an operation on sim (code GSL_SUCCESS
  * if the last one succeeded); the second form is for the modules that
- * report into it (output). */
+ * report into it (the writer, the run loop). */
 const sph_error_record *sph_sim_error(const sph_sim *sim);
 sph_error_record *sph_sim_error_record(sph_sim *sim);
 
@@ -151,40 +148,6 @@ int sph_sim_density(sph_sim *sim);
  * original's starting value for every particle (1.3 L/N at the defaults).
  * With a fixed h it is sph_sim_density.  GSL_EINVAL for a bad h0. */
 int sph_sim_density_from_scratch(sph_sim *sim, double h0);
-
-/* Progress callback of sph_sim_run: called after each dump. */
-typedef void (*sph_progress_fn)(const sph_sim *sim, double t_end, void *ctx);
-
-/* Run from the current t to t_end >= t writing a dump every dump_interval
- * (counted from the current t) to `path` and the energy log beside it; the
- * first and final states are always written (only the first if t_end = t).
- * Adaptive timestep: steps are clipped so that each dump lands on its dump
- * time exactly.  Fixed timestep (par->timestep > 0): every step is the
- * timestep, and dump k is written after the first step that reaches or
- * passes its dump time t_start + k dump_interval (to a relative 1e-12), at
- * the time that step ends (the energy log's t); the step that reaches
- * t_end is shortened to end there exactly, and is followed by the final
- * dump (a dump time that only that step reaches is written at t_end too).
- * On a numerical failure the last good state is written as the final dump.
- * If *interrupt becomes non-zero (e.g. from a signal handler) the current
- * state is written and SPH_EINTR returned. */
-int sph_sim_run(sph_sim *sim, double t_end, double dump_interval,
-                const char *path, sph_progress_fn progress, void *ctx,
-                volatile sig_atomic_t *interrupt);
-
-/* A run spanning `span` writes dumps k = 0 ... sph_dump_count at
- * sph_dump_time after its start: every dump_interval, the last at `span`
- * exactly.  The count is -1 when it is not finite or exceeds SPH_DUMPS_MAX
- * (checked before any conversion to an integer). */
-long sph_dump_count(double span, double dump_interval);
-double sph_dump_time(long k, double span, double dump_interval);
-
-/* Whether a fixed timestep dt would stall somewhere between t_start and
- * t_end (t + dt == t: below half the rounding unit of t), judged by the two
- * ends, where |t| and its rounding unit are largest.  From t = 0 the stall
- * comes at t = 2 dt / epsilon, after 9e15 steps; sph_sim_run refuses such a
- * run before its first step. */
-int sph_timestep_stalls(double dt, double t_start, double t_end);
 
 const sph_params *sph_sim_params(const sph_sim *sim);
 size_t sph_sim_n(const sph_sim *sim);

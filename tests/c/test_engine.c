@@ -294,10 +294,10 @@ static void test_errors(void) {
   gsl_test(sph_sim_alloc(&sim, &par, &err), "max_steps: alloc");
   gsl_test(sph_sim_advance(sim, 0.1) != GSL_ETOL, "step limit");
   gsl_test(sph_sim_steps(sim) != 2, "step limit: 2 steps taken");
-  expect_error(sph_sim_run(sim, 1.0, 0.1, "/nonexistent/dir/out.tsv", NULL,
-                           NULL, NULL), GSL_EFAILED, "output in a missing dir",
+  expect_error(sph_run(sim, 1.0, 0.1, "/nonexistent/dir/out.tsv", NULL, NULL,
+                       NULL), GSL_EFAILED, "output in a missing dir",
                sph_sim_error(sim));
-  expect_error(sph_sim_run(sim, 1e300, 1e-10, "unused.tsv", NULL, NULL, NULL),
+  expect_error(sph_run(sim, 1e300, 1e-10, "unused.tsv", NULL, NULL, NULL),
                GSL_EINVAL, "1e310 dumps", sph_sim_error(sim));
   sph_sim_free(sim);
 }
