@@ -5,10 +5,9 @@
 #include "sph_integrate.h"
 #include "sph_kernel.h"
 #include "sph_scenes.h"
+#include "sph_switch.h"
 
 #include <string.h>
-
-const char *const sph_viscosities[] = {"fixed", "mm97", "cd10", NULL};
 
 /* Entry i of a NULL-terminated array of descriptors with a `name`. */
 #define NAME_OF(list, i)                                  \

@@ -16,10 +16,6 @@ typedef enum {
   SPH_REGISTRY_VISCOSITIES
 } sph_registry;
 
-/* The viscosity switches (docs/physics.md 7.2-7.4), in the order of
- * sph_viscosity_id (sph_switch.h); NULL-terminated. */
-extern const char *const sph_viscosities[];
-
 /* The name of entry i of registry r, or NULL past its end. */
 const char *sph_registry_name(sph_registry r, size_t i);
 

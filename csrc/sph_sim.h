@@ -29,7 +29,7 @@ typedef struct {
   double gamma;                     /* adiabatic index. 0 */
   double cs;                        /* isothermal sound speed. Default 1 */
   double alpha, beta;               /* viscosity. Default 1, 2 */
-  /* How alpha is set (sph_registry.h: sph_viscosities; docs/physics.md
+  /* How alpha is set (sph_switch.h: sph_viscosities; docs/physics.md
    * 7.2): "fixed", or a switch with a per-particle alpha in [alpha_min,
    * alpha].  Default "fixed", 0.1 */
   char viscosity[SPH_NAME_LEN];

@@ -10,9 +10,10 @@
  * A cold gas (c = 0, or vsig = 0) has 1/tau = 0: no decay.
  */
 #include "sph_switch.h"
-#include "sph_registry.h"
 
 #include <string.h>
+
+const char *const sph_viscosities[] = {"fixed", "mm97", "cd10", NULL};
 
 int sph_viscosity_lookup(const char *name) {
   for (int i = 0; sph_viscosities[i] != NULL; i++)

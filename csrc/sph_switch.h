@@ -2,12 +2,16 @@
  * of change of each particle's alpha under mm97 (Morris & Monaghan 1997,
  * JCP 136, 41, eq. 16, with the source of Rosswog et al. 2000, A&A 360,
  * 171, eq. 12) and cd10 (Cullen & Dehnen 2010, MNRAS 408, 669, eqs. 13-16
- * in 1D), the clamp into [alpha_min, alpha_max] and cd10's raise.  The
- * names are the registry's (sph_registry.h: sph_viscosities). */
+ * in 1D), the clamp into [alpha_min, alpha_max] and cd10's raise, and
+ * their names (which the registry lists, sph_registry.h). */
 #ifndef SPH_SWITCH_H
 #define SPH_SWITCH_H
 
 #include "sph_particles.h"
+
+/* The viscosity switches' names (docs/physics.md 7.2-7.4), in the order of
+ * sph_viscosity_id; NULL-terminated. */
+extern const char *const sph_viscosities[];
 
 /* In the order of sph_viscosities. */
 typedef enum {
