@@ -96,23 +96,35 @@ sanitize: $(SANITIZE_OBJ)
 	./build/sanitize/SPH -N 90 -e ideal -h 0.01 -t 0.2 -q -f build/sanitize/blowup.tsv; test $$? -eq 3
 	./build/sanitize/SPH -N 2 -i uniform -q -f build/sanitize/fail.tsv; test $$? -eq 3
 
-# A fresh machine: GSL, the toolchain and .venv (scripts/bootstrap.sh).
-.venv/.bootstrapped: scripts/bootstrap.sh pyproject.toml setup.py sphpy/_build.py sphpy/_cdef.h
+# A fresh machine: GSL, the toolchain and .venv with the package
+# (scripts/bootstrap.sh); again when csrc/ changes, which the package's
+# compiled extension is built from.
+.venv/.bootstrapped: scripts/bootstrap.sh pyproject.toml setup.py sphpy/_build.py sphpy/_cdef.h \
+  $(LIB_SRC) $(HEADERS)
 	bash scripts/bootstrap.sh
 	touch $@
 
-# The main job: the Sod shock tube of the report and its plot.
-sod: .venv/.bootstrapped
-	$(MAKE) all
+# What the tests need on top: valgrind, the test tools and Dask.
+.venv/.test-tools: .venv/.bootstrapped
+	bash scripts/bootstrap.sh test
+	touch $@
+
+# The main job: the Sod shock tube of the report and its plot.  Once the
+# system packages are there, the C build and the package (whose extension
+# compiles the engine again) are made side by side, a core each.
+sod:
+	bash scripts/bootstrap.sh system
+	$(MAKE) -j2 all .venv/.bootstrapped
 	mkdir -p results
 	./build/SPH -i shock_tube -w 1 -t 0.2 -e ideal -N 360 -f results/shock.tsv
 	$(PYTHON) plotting/plot.py results/shock.tsv
 	@echo "wrote results/shock.tsv, results/shock.ev and results/shock.png"
 
 # Every test: the C tests, then pytest (slow studies excluded).
-test: .venv/.bootstrapped
-	$(MAKE) all check
-	$(PYTHON) -m pip install -q -e . --no-deps
+test:
+	bash scripts/bootstrap.sh system
+	$(MAKE) -j2 all .venv/.test-tools
+	$(MAKE) check
 	$(PYTHON) -m pytest -q
 
 # Speed and memory of the engine (bench/results/).
