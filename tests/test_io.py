@@ -656,7 +656,7 @@ def test_dump_schedule_is_the_c_one(span, interval):
 def test_dump_schedule_refuses_just_above_1e8_dumps_as_the_c_one():
     """1.01e8 dumps: both refuse (the cheap side of the limit; 1e8 itself is the slow case above)."""
     from sphpy._libsph import lib
-    from sphpy.reference import dump_times
+    from sphpy.engine.twin import dump_times
     assert lib.sph_dump_count(1.0, 0.99e-8) == -1
     with pytest.raises(sphpy.InvalidParameterError, match="more than 100000000 dumps"):
         dump_times(0.0, 1.0, 0.99e-8)

@@ -26,8 +26,8 @@ equation is found in the same-named file of each engine:
     scenes_riemann.py  csrc/sph_scenes_riemann.c   the Riemann scenes (14.4, 14.7, 14.8, 14.12)
     registry.py        csrc/sph_registry.c         the names of the viscosity switches
     error.py           csrc/sph_error.c            the record of a failed check (15.2)
-    sim.py             csrc/sph_sim.c              Engine: evaluation, checks, step, rollback;
-                                                   dump_times (15, 16)
+    sim.py             csrc/sph_sim.c              Engine: evaluation, checks, step, rollback (15)
+    run.py             csrc/sph_run.c              a run's dump times, dump_times (16)
 
 The imports inside the twin go one way, the engine at the top:
 
@@ -37,7 +37,7 @@ The imports inside the twin go one way, the engine at the top:
     integrate  -> particles, switch
     scenes     -> scenes_riemann, kernel, eos
 
-and kernel, eos, switch, boundary, particles, scenes_riemann, registry and error import
+and kernel, eos, switch, boundary, particles, scenes_riemann, registry, error and run import
 nothing of the twin.
 """
 
@@ -49,7 +49,8 @@ from .kernel import KERNELS, Kernel, lattice_ratio, lattice_sum
 from .particles import count_inversions
 from .registry import VISCOSITIES
 from .scenes import MASS_RULES, SCENE_BOUNDARY, SCENE_DEFAULTS, SCENES, scene
-from .sim import Engine, dump_times
+from .run import dump_times
+from .sim import Engine
 
 __all__ = ["Kernel", "KERNELS", "SCENES", "EOS_NAMES", "INTEGRATORS", "CFL_STABLE", "MASS_RULES",
            "BOUNDARIES", "SCENE_BOUNDARY", "SCENE_DEFAULTS", "VISCOSITIES", "scene", "lattice_sum",

@@ -6,8 +6,7 @@ every update of y = (x, v, u) (and alpha under a switch), recomputes h, rho and 
 (density.py), P and c (eos.py), and dv/dt, du/dt (and d alpha/dt) (forces.py, switch.py),
 checking each derived field (15.1, 15.2); a step (integrate.py) saves the state, advances it
 and rolls it back if anything fails (15.3), raising NumericalError with the time of the step.
-The parameters are checked here, and the first guess of h made, as in csrc/sph_sim.c; so is
-the rule of a run's dump times (16), `dump_times`.
+The parameters are checked here, and the first guess of h made, as in csrc/sph_sim.c.
 """
 
 import math
@@ -22,22 +21,6 @@ from .error import Failure
 from .integrate import CFL_STABLE, INTEGRATORS
 from .kernel import KERNELS
 from .registry import VISCOSITIES
-
-
-def dump_times(t0, until, interval):
-    """The dump times of a run from t0 to `until` after its first dump at t0 (docs/physics.md
-    section 16): every `interval` from t0, the last exactly at `until`; none when until == t0.
-    The count, ceil((until - t0) / interval (1 - 1e-12)), is checked before it becomes an int.
-    """
-    span = until - t0
-    if span == 0.0:
-        return []
-    ratio = span / interval * (1.0 - 1e-12)
-    if not ratio <= 1e8:   # also NaN
-        raise InvalidParameterError(
-            f"invalid duration {span!r} and dump interval {interval!r}: more than 100000000 dumps")
-    count = max(math.ceil(ratio), 1)
-    return [t0 + k * interval for k in range(1, count)] + [until]
 
 
 def _viscosity(viscosity, alpha_min, alpha_max):
