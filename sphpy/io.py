@@ -568,7 +568,7 @@ def _fixed_timestep(header: dict):
 def _fixed_step_times(header: dict, dump_times: np.ndarray) -> np.ndarray:
     """With a fixed timestep dt, the time of each dump: a dump is written after
     the first step j with j dt >= its dump time (to a relative 1e-12, the rule
-    of csrc/sph_sim.c sph_sim_run), so at j dt (up to the rounding of the
+    of csrc/sph_run.c sph_run), so at j dt (up to the rounding of the
     engine's sum of the steps, which the energy log records).  Without one,
     the dump times unchanged."""
     dt = _fixed_timestep(header)

@@ -588,7 +588,7 @@ class Simulation:
 
         def reaches(j, offset):
             # A fixed timestep's step j ends past `offset` (from t0), to a
-            # relative 1e-12: csrc/sph_sim.c fixed_reaches.
+            # relative 1e-12: csrc/sph_run.c fixed_reaches.
             return j * fixed >= offset * (1.0 - 1e-12)
 
         try:
@@ -626,7 +626,7 @@ def timestep_stalls(dt, t_start, t_end):
     """Whether a fixed timestep dt would stall between t_start and t_end (t + dt ==
     t), judged at the two ends, where |t| and its rounding unit are largest: from
     t = 0 the stall comes at t = 2 dt / epsilon, after 9e15 steps, so such a run is
-    refused before its first step (csrc/sph_sim.c sph_timestep_stalls)."""
+    refused before its first step (csrc/sph_run.c sph_timestep_stalls)."""
     t_last = math.nextafter(t_end, t_start)  # a step from here is not clipped
     return t_end > t_start and (t_start + dt == t_start or t_last + dt == t_last)
 
