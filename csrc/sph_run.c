@@ -1,11 +1,17 @@
 /* sph_run.c: the run loop (see the header): the simulation's steps between
  * dump times, a dump through the writer at each, and the progress calls.
  */
+#define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include "sph_run.h"
 #include "sph_error.h"
 #include "sph_output.h"
 
 #include <math.h>
+#include <time.h>
+
+/* Wall time between progress calls that no dump makes: a second, so that a
+ * run with few dumps still shows that it moves. */
+#define PROGRESS_SECONDS 1.0
 
 long sph_dump_count(double span, double dump_interval) {
   const double k = ceil(span / dump_interval * (1.0 - 1e-12));
@@ -24,6 +30,41 @@ int sph_timestep_stalls(double dt, double t_start, double t_end) {
    * below its rounding unit. */
   const double t_last = nextafter(t_end, t_start);
   return t_end > t_start && (t_start + dt == t_start || t_last + dt == t_last);
+}
+
+/* Seconds on the monotonic clock (any origin). */
+static double now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* When the progress line is due between dumps.  Read every step, the clock
+ * cost 50 ns a step, 0.7% of a step of 50 particles (8 us); a fixed stride
+ * would leave the line still for seconds where a step takes tens of ms
+ * (1e5 particles).  So it is read every `stride` steps, the stride doubled
+ * while that many steps take under a hundredth of the period and halved
+ * when they take over a tenth: some 40 reads a second. */
+typedef struct {
+  double shown, read; /* wall times of the last line and the last read */
+  long stride, left;  /* steps between reads, and to the next */
+} progress_timer;
+
+static progress_timer progress_start(void) {
+  const double wall = now();
+  return (progress_timer){wall, wall, 1, 1};
+}
+
+static int progress_due(progress_timer *c) {
+  if (--c->left > 0) return 0;
+  const double wall = now(), since = wall - c->read;
+  if (since < 0.01 * PROGRESS_SECONDS) c->stride *= 2;
+  else if (since > 0.1 * PROGRESS_SECONDS && c->stride > 1) c->stride /= 2;
+  c->read = wall;
+  c->left = c->stride;
+  if (wall - c->shown < PROGRESS_SECONDS) return 0;
+  c->shown = wall;
+  return 1;
 }
 
 /* A fixed timestep dt: the run's step j (counted from its start, 1 ...)
@@ -88,6 +129,7 @@ int sph_run(sph_sim *sim, double t_end, double dump_interval,
   status = sph_output_open(&out, sim, path, t_end, dump_interval);
   if (status) return status;
   status = sph_output_write(out, sim);
+  progress_timer timer = progress_start();
   long j = 0; /* steps of this run */
   for (long k = 1; k <= dumps && !status; k++) {
     const double offset = sph_dump_time(k, span, dump_interval);
@@ -102,6 +144,8 @@ int sph_run(sph_sim *sim, double t_end, double dump_interval,
                            sph_sim_t(sim));
         break;
       }
+      if (progress != NULL && progress_due(&timer))
+        progress(sim, t_end, ctx);
       status = run_step(sim, j + 1, span, t_dump, t_end);
       if (!status) j++;
     }
@@ -111,7 +155,10 @@ int sph_run(sph_sim *sim, double t_end, double dump_interval,
     int written = sph_output_write(out, sim);
     if (status) *err = failure;
     else status = written;
-    if (progress != NULL) progress(sim, t_end, ctx);
+    if (progress != NULL) {
+      progress(sim, t_end, ctx);
+      timer.shown = now();
+    }
   }
   const sph_error_record failure = *err;
   int closed = sph_output_close(out);

@@ -13,7 +13,9 @@
 /* The most dumps one run may write (sph_dump_count). */
 #define SPH_DUMPS_MAX 100000000L
 
-/* Progress callback of sph_run: called after each dump. */
+/* Progress callback of sph_run: called after each dump, and between dumps
+ * about once a second of wall time (before a step, so never at t_end but
+ * by the final dump's call). */
 typedef void (*sph_progress_fn)(const sph_sim *sim, double t_end, void *ctx);
 
 /* Run from the current t to t_end >= t writing a dump every dump_interval

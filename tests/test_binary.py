@@ -1,6 +1,13 @@
 """The standalone binary: the report's examples, its output files, -T, and
 the clear refusal of bad input (issue 2)."""
 
+import os
+import pty
+import re
+import select
+import signal
+import subprocess
+
 import numpy as np
 import pytest
 
@@ -49,6 +56,47 @@ def test_fixed_h_and_dt_header(run_binary, tmp_path):
     assert header["var_smoothlength"] == 0 and header["adap_timestep"] == 0
     assert header["smoothlength"] == 0.01 and header["timestep"] == 1e-3
     assert header["method"] == "euler" and header["gamma"] == pytest.approx(5 / 3)
+
+
+def _progress_lines(binary, tmp_path, args, wanted):
+    """Run the binary with stderr on a terminal (a pty: progress is shown
+    only there) until its progress line has been rewritten `wanted` times,
+    then interrupt it; the (t, steps) of each rewrite and the exit status.
+    A line counts once the next one (or the end of the line) follows it, so
+    that no line is read half written."""
+    master, terminal = pty.openpty()
+    proc = subprocess.Popen([str(binary), *args], cwd=tmp_path, stdin=subprocess.DEVNULL,
+                            stdout=subprocess.DEVNULL, stderr=terminal)
+    os.close(terminal)
+    seen, lines = b"", []
+    try:
+        while len(lines) < wanted:
+            ready, _, _ = select.select([master], [], [], 60)  # hang guard
+            assert ready, f"{len(lines)} progress lines after 60 s: {seen!r}"
+            seen += os.read(master, 4096)
+            lines = re.findall(rb"\rt = ([0-9.]+) / [0-9.]+  steps (\d+)(?=[\r\n])", seen)
+        proc.send_signal(signal.SIGINT)
+        proc.wait(timeout=60)  # hang guard
+    finally:
+        proc.kill()
+        os.close(master)
+    return [(float(t), int(steps)) for t, steps in lines], proc.returncode
+
+
+def test_progress_between_dumps(binary, tmp_path):
+    """A run with one dump, at its end (D4 of issue 26: 7.5 minutes without a
+    line): the progress line is rewritten between dumps, about every second
+    (csrc/sph_run.c), each time further on.  1e8 fixed steps of 50 particles
+    would take minutes; the run is interrupted after the second rewrite."""
+    lines, code = _progress_lines(binary, tmp_path, ["-i", "uniform", "-N", "50", "-h", "1e-5",
+                                                     "-t", "1000", "-d", "1000", "-f", "o.tsv"], 2)
+    assert code == 130
+    (t1, steps1), (t2, steps2) = lines[:2]
+    assert 0 < steps1 < steps2 and 0 < t1 < t2 < 1000
+    # Two frames: t = 0 and the interrupted state, which is past the lines.
+    assert sphpy.read_tsv(tmp_path / "o.tsv").x.shape == (2, 50)
+    assert sphpy.io.read_energy_log(tmp_path / "o.ev")["steps"].tolist()[0] == 0
+    assert sphpy.io.read_energy_log(tmp_path / "o.ev")["steps"][-1] > steps2
 
 
 def test_help(run_binary):
