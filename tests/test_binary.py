@@ -70,7 +70,7 @@ def test_performance_mode(run_binary, tmp_path):
     assert np.median(timing[:, 2] / timing[:, 1]) > 3
     sod = sphpy.read_tsv(tmp_path / "perf_sod_t0.tsv")
     assert sod.x.shape == (1, 200) and not (tmp_path / "perf.tsv").exists()
-    # Its energy log, documented beside it (README, -T).
+    # Its energy log, documented beside it (docs/usage.md, -T).
     assert sphpy.io.read_energy_log(tmp_path / "perf_sod_t0.ev")["t"].tolist() == [0.0]
     assert sorted(p.name for p in tmp_path.iterdir()) == [
         "perf_density_timing.tsv", "perf_sod_t0.ev", "perf_sod_t0.tsv"]

@@ -138,3 +138,29 @@ def test_each_command_left_out_is_in_the_docs():
     """The list of commands not run names only commands the docs hold."""
     written = {text for page in PAGES for _, _, text in commands(page)}
     assert NOT_RUN <= written, NOT_RUN - written
+
+
+def anchor(heading):
+    """The anchor a heading gets on GitHub: lower case, without punctuation
+    but hyphens, each space a hyphen."""
+    return re.sub(r"[^\w\- ]", "", heading.strip().lower()).replace(" ", "-")
+
+
+LINK = re.compile(r"\]\(([^)\s]+)\)")
+
+
+@pytest.mark.parametrize("page", PAGES + ("docs/physics.md", "docs/studies.md"))
+def test_every_relative_link_resolves(page):
+    """Each link to a file of the checkout names one that exists, and its
+    #anchor one of that file's headings."""
+    path = ROOT / page
+    for target in LINK.findall(path.read_text()):
+        if re.match(r"[a-z]+:", target):
+            continue
+        name, _, fragment = target.partition("#")
+        linked = (path.parent / name).resolve() if name else path
+        assert linked.exists(), f"{page}: {target}"
+        if fragment:
+            headings = [anchor(line.lstrip("#")) for line in linked.read_text().splitlines()
+                        if line.startswith("#")]
+            assert fragment in headings, f"{page}: {target}"
