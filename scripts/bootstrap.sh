@@ -35,7 +35,10 @@ case "$part" in
     [ "$part" = system ] && exit 0
     [ -x .venv/bin/python ] || python3 -m venv .venv
     .venv/bin/python -m pip install -q --upgrade pip
-    .venv/bin/python -m pip install -q -e .
+    # Without debug information, as the Makefile's objects: Python's own
+    # flags add -g, which costs a quarter of the extension's compile
+    # (measured: 84 s of CPU with it, 61 without) and changes no instruction.
+    CFLAGS="${CFLAGS:-} -g0" .venv/bin/python -m pip install -q -e .
     ;;
   test)
     command -v valgrind >/dev/null || apt_install valgrind
