@@ -32,6 +32,8 @@
 
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 /* The largest accepted Newton step |d| / h finished by Taylor's formula:
  * the neglected terms are about 10 (d/h)^2 <= 1e-17 of Omega and rho. */
@@ -89,8 +91,10 @@ SPH_INLINE kernel_sums sums(const sph_particles *p, const sph_kernel_type *K,
 /* One side of lane_sums' walks: step j = 1, 2, ... adds neighbour a + side j
  * (side = +1 or -1) of every lane whose walk reaches it into s0, s1, s2; a
  * lane past its walk's end adds m = 0 times a finite kernel value, which
- * leaves a sum unchanged.  Returns 0 if a walk would pass j = last, the
- * end of the arrays. */
+ * leaves a sum unchanged.  Whether any lane reaches j is asked first, so
+ * that the step where none does (a third of the kernel evaluations at the
+ * usual two neighbours a side) evaluates nothing.  Returns 0 if a walk
+ * would pass j = last, the end of the arrays. */
 SPH_INLINE int lane_side(const sph_kernel_type *K, const double *x,
                          const double *m, int side, size_t last,
                          const double reach[LANES], const double inv_h[LANES],
@@ -101,20 +105,21 @@ SPH_INLINE int lane_side(const sph_kernel_type *K, const double *x,
     const double *xb = side > 0 ? x + j : x - j, *mb = side > 0 ? m + j : m - j;
     int any = 0;
     SPH_PRAGMA(omp simd reduction(| : any))
+    for (int l = 0; l < LANES; l++)
+      any |= (side > 0 ? xb[l] - x[l] : x[l] - xb[l]) < reach[l];
+    if (!any) return 1;
+    SPH_PRAGMA(omp simd)
     for (int l = 0; l < LANES; l++) {
       /* As sums(): the distance, then q, the same operations. */
       const double dx = side > 0 ? xb[l] - x[l] : x[l] - xb[l],
                    q = dx * inv_h[l], mj = mb[l];
-      const int in = dx < reach[l];
       double w, dw, d2w;
       sph_kernel_w(K, q, &w, &dw, &d2w);
-      const double mass = in ? mj : 0.0;
+      const double mass = dx < reach[l] ? mj : 0.0;
       s0[l] += mass * w;
       s1[l] += mass * q * dw;
       s2[l] += mass * q * q * d2w;
-      any |= in;
     }
-    if (!any) return 1;
   }
 }
 
@@ -341,6 +346,20 @@ SPH_INLINE void solve_one(sph_particles *p, const sph_kernel_type *K,
   r->sums += (unsigned long)s.sums;
 }
 
+/* a where c, else b, by bits: written as c ? a : b, the stores of the
+ * lanes done (b the value in memory) became masked stores in the AVX2
+ * version (vmaskmovpd, microcoded and slow on AMD's); by bits the
+ * compiler sees no condition and stores every lane. */
+SPH_INLINE double pick(int c, double a, double b) {
+  uint64_t x, y;
+  const uint64_t mask = -(uint64_t)(c != 0);
+  memcpy(&x, &a, sizeof x);
+  memcpy(&y, &b, sizeof y);
+  x = (x & mask) | (y & ~mask);
+  memcpy(&a, &x, sizeof a);
+  return a;
+}
+
 /* The solves of the LANES particles a0 ... a0+LANES-1 where they take the
  * common path: their start h in (0, cap], one kernel sum (lane_sums), a
  * Newton step inside the bracket that ends the solve and is finished by
@@ -401,9 +420,9 @@ SPH_INLINE void solve_lanes(sph_particles *p, const sph_kernel_type *K,
   int stored = 0;
   SPH_PRAGMA(omp simd reduction(max : hmax) reduction(+ : stored))
   for (int l = 0; l < LANES; l++) {
-    h[l] = done[l] ? hn[l] : h[l];
-    rho[l] = done[l] ? rhon[l] : rho[l];
-    omega[l] = done[l] ? omegan[l] : omega[l];
+    h[l] = pick(done[l], hn[l], h[l]);
+    rho[l] = pick(done[l], rhon[l], rho[l]);
+    omega[l] = pick(done[l], omegan[l], omega[l]);
     hmax = done[l] && hn[l] > hmax ? hn[l] : hmax;
     stored += done[l];
   }

@@ -43,7 +43,9 @@
  * computed for every lane and the lanes out of their walk adding an exact
  * zero (measured at N = 1e5, Sod, cubic spline: 186 instructions per
  * pair one walk at a time, 119 with lanes, AVX2's; bench/results).  cd10's
- * pass walks one particle at a time.
+ * pass walks one particle at a time.  The zero is a value the compiler
+ * cannot see (pair_into); the walks' scalar ends run only where a walk meets
+ * an end of the arrays (visit_lanes).
  *
  * cd10 (Cullen & Dehnen 2010, docs/physics.md 7.4) makes a second pass over
  * the same pairs with the same walks, once the accelerations are known:
@@ -86,6 +88,7 @@ typedef struct {
   size_t n;
   int energy;
   double width, support, alpha, beta, alpha_u;
+  double zero; /* +0.0, read at run time (pair_into) */
   const double *x, *v, *u, *m, *h, *inv_h, *P, *rho, *c, *prho2;
   const double *alphas, *dv; /* per particle alpha; dv/dt (cd10's pass) */
   double *acc, *div, *heat;
@@ -175,19 +178,25 @@ SPH_INLINE void add_sums(const context *C, size_t a, const sums *s, pass P) {
 
 /* Pair (A, B) with B the real particle k, from A's walk: A's sums (in
  * registers) and B's arrays gain their terms if `in`, else keep their
- * values (+ -0.0 and - +0.0 leave every double as it is, so the lanes'
- * stores need no mask). */
+ * values: x - +0.0 is x for every double, so the lanes' stores need no
+ * mask (and x + y is x - (-y) exactly).  The +0.0 is C->zero: with the
+ * constant the compiler saw that the store keeps the value where !in and
+ * made the update a masked store, microcoded and slow on AMD's AVX2
+ * (vmaskmovpd), impossible in the baseline, which then did not vectorise
+ * the lanes (with C->zero: AVX2 steps 0.7-0.9 of the time, baseline
+ * 0.75-0.85; bench/README). */
 SPH_INLINE void pair_into(const context *C, const sph_kernel_type *K,
                           const particle *A, size_t k, int in, double *acc,
                           double *div, double *heat, pass P) {
   const particle B = load(C, k, P);
   const pair_terms t = terms(C, K, A, &B, A->x - B.x, P);
-  *acc += in ? B.m * t.force : -0.0;
-  *div += in ? B.m * t.vab * t.dWa : -0.0;
-  *heat += in ? B.m * (t.cond - t.visc_heat) : -0.0;
-  C->acc[k] -= in ? A->m * t.force : 0.0;
-  C->div[k] += in ? A->m * t.vab * t.dWb : -0.0;
-  C->heat[k] -= in ? A->m * (t.cond + t.visc_heat) : 0.0;
+  const double none = C->zero;
+  *acc -= in ? -(B.m * t.force) : none;
+  *div -= in ? -(B.m * t.vab * t.dWa) : none;
+  *heat -= in ? -(B.m * (t.cond - t.visc_heat)) : none;
+  C->acc[k] -= in ? A->m * t.force : none;
+  C->div[k] -= in ? -(A->m * t.vab * t.dWb) : none;
+  C->heat[k] -= in ? A->m * (t.cond + t.visc_heat) : none;
 }
 
 /* Pair (A, B) with B the real particle k: both gain their terms. */
@@ -280,6 +289,17 @@ SPH_INLINE size_t visit_lanes(const context *C, const sph_kernel_type *K,
     }
   }
   size_t longest = (right > left ? right : left) - 1;
+  /* Both walks stopped at a step that no lane reached, not at an end of the
+   * arrays: walk_from, whose first tests are those, would visit no pair (a
+   * scalar pass over 16 particles' fields that was a quarter of the AVX2
+   * walks' time). */
+  if (i0 + LANES - 1 + right < n && left <= i0) {
+    for (int l = 0; l < LANES; l++) {
+      const sums s = {acc[l], div[l], heat[l]};
+      add_sums(C, i0 + (size_t)l, &s, P);
+    }
+    return longest;
+  }
   for (int l = 0; l < LANES; l++) {
     sums s = {acc[l], div[l], heat[l]};
     const size_t walk = walk_from(C, i0 + (size_t)l, right, left, &s, P);
@@ -533,7 +553,8 @@ static context context_of(const sph_particles *p, const sph_kernel_type *K,
                      .rho = p->rho->data,
                      .c = p->c->data,
                      .prho2 = p->prho2->data,
-                     .alphas = p->alpha};
+                     .alphas = p->alpha,
+                     .zero = 0.0};
   return C;
 }
 

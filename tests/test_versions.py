@@ -1,5 +1,5 @@
 """The walks over lanes of particles are compiled in three versions (AVX-512,
-AVX2, baseline x86-64; SPH_VECTOR_CLONES in csrc/sph_particles.h) and the
+AVX2, baseline x86-64; SPH_VECTOR_CLONES in csrc/sph_kernel.h) and the
 machine's widest is picked when the library loads.  docs/physics.md 13.5
 promises the same results from each: here the binary built with one version
 alone, baseline or AVX2, writes the default build's output byte for byte.
@@ -47,7 +47,7 @@ def test_each_version_writes_the_default_builds_output(level, tmp_path):
     one = ROOT / "build" / "versions" / f"SPH-{level}"
     subprocess.run(["make", "-s", "-C", str(ROOT), "build/SPH", str(one.relative_to(ROOT))],
                    check=True, capture_output=True)
-    env = dict(os.environ, OMP_NUM_THREADS="2")
+    env = dict(os.environ, SPH_THREADS="2")  # two threads whatever the load (13.6)
     for name, args in RUNS.items():
         outputs = []
         for binary in (ROOT / "build" / "SPH", one):
