@@ -54,14 +54,14 @@ MUTATIONS = {
     "mass_swap": Mutation(
         "csrc/sph_forces.c",
         "pair_into: a's acceleration takes m_a and b's m_b (instead of m_b and m_a)",
-        "  *acc += in ? B.m * t.force : -0.0;\n"
-        "  *div += in ? B.m * t.vab * t.dWa : -0.0;\n"
-        "  *heat += in ? B.m * (t.cond - t.visc_heat) : -0.0;\n"
-        "  C->acc[k] -= in ? A->m * t.force : 0.0;\n",
-        "  *acc += in ? A->m * t.force : -0.0;\n"
-        "  *div += in ? B.m * t.vab * t.dWa : -0.0;\n"
-        "  *heat += in ? B.m * (t.cond - t.visc_heat) : -0.0;\n"
-        "  C->acc[k] -= in ? B.m * t.force : 0.0;\n",
+        "  *acc -= in ? -(B.m * t.force) : none;\n"
+        "  *div -= in ? -(B.m * t.vab * t.dWa) : none;\n"
+        "  *heat -= in ? -(B.m * (t.cond - t.visc_heat)) : none;\n"
+        "  C->acc[k] -= in ? A->m * t.force : none;\n",
+        "  *acc -= in ? -(A->m * t.force) : none;\n"
+        "  *div -= in ? -(B.m * t.vab * t.dWa) : none;\n"
+        "  *heat -= in ? -(B.m * (t.cond - t.visc_heat)) : none;\n"
+        "  C->acc[k] -= in ? B.m * t.force : none;\n",
     ),
     "conductivity_sign": Mutation(
         "csrc/sph_forces.c",
@@ -187,6 +187,18 @@ MUTATIONS = {
         "    B.dv *= im.vsign; /* a mirrored acceleration: a' = -a_j at a wall */\n",
         "",
         SWITCH_TESTS,
+    ),
+    "lanes_right_end": Mutation(
+        "csrc/sph_forces.c",
+        "visit_lanes: the scalar ends skipped also where the right walks met the arrays' end",
+        "  if (i0 + LANES - 1 + right < n && left <= i0) {",
+        "  if (i0 + LANES - 1 + right <= n && left <= i0) {",
+    ),
+    "lanes_left_end": Mutation(
+        "csrc/sph_forces.c",
+        "visit_lanes: the scalar ends skipped also where the left walks met the arrays' start",
+        "  if (i0 + LANES - 1 + right < n && left <= i0) {",
+        "  if (i0 + LANES - 1 + right < n && left <= i0 + 1) {",
     ),
     "omega_sign_scalar": Mutation(
         "csrc/sph_density.c",
