@@ -156,5 +156,5 @@ def compare(rev, ours, cases, rounds, table):
           ["N", "method", "kernel", "ours", "ratio", "min-max", "ours ns", f"{rev} ns"], rows)
     if missing:
         print(f"  not in {rev} (its binary refuses them): "
-              + ", ".join(f"{i} {k}" for _, i, k in sorted(set(missing), key=str)))
+              + ", ".join(f"{i} {k}" for i, k in sorted({(i, k) for _, i, k in missing})))
     return record
