@@ -41,11 +41,11 @@
  * particles at once, written as loops over the lanes that the compiler
  * vectorises (SPH_VECTOR_CLONES: AVX-512, AVX2 or SSE2), every term
  * computed for every lane and the lanes out of their walk adding an exact
- * zero (measured at N = 1e5, Sod, cubic spline: 186 instructions per
- * pair one walk at a time, 119 with lanes, AVX2's; bench/results).  cd10's
- * pass walks one particle at a time.  The zero is a value the compiler
- * cannot see (pair_into); the walks' scalar ends run only where a walk meets
- * an end of the arrays (visit_lanes).
+ * zero (measured at N = 1e5, Sod, cubic spline, AVX2's version: 186
+ * instructions per pair one walk at a time, 119 with lanes, 71 since the
+ * zero is a value the compiler cannot see (pair_into) and the walks'
+ * scalar ends run only where a walk meets an end of the arrays
+ * (visit_lanes); bench/README).  cd10's pass walks one particle at a time.
  *
  * cd10 (Cullen & Dehnen 2010, docs/physics.md 7.4) makes a second pass over
  * the same pairs with the same walks, once the accelerations are known:
@@ -183,8 +183,8 @@ SPH_INLINE void add_sums(const context *C, size_t a, const sums *s, pass P) {
  * constant the compiler saw that the store keeps the value where !in and
  * made the update a masked store, microcoded and slow on AMD's AVX2
  * (vmaskmovpd), impossible in the baseline, which then did not vectorise
- * the lanes (with C->zero: AVX2 steps 0.7-0.9 of the time, baseline
- * 0.75-0.85; bench/README). */
+ * the lanes (with C->zero a step took 0.81-0.96 of the time in the AVX2
+ * version on an AMD EPYC; bench/README). */
 SPH_INLINE void pair_into(const context *C, const sph_kernel_type *K,
                           const particle *A, size_t k, int in, double *acc,
                           double *div, double *heat, pass P) {
