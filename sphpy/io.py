@@ -1,4 +1,4 @@
-"""Read and write sphpy's TSV output and its energy log (README, "Output format").
+"""Read and write sphpy's TSV output and its energy log (docs/usage.md, "Output format").
 
 The TSV file
     line 1      tab-separated ``key=value`` pairs (see `HEADER_KEYS` for the order)

@@ -127,11 +127,18 @@ def test_sigint_binary_keeps_a_valid_file(binary, tmp_path):
 
 def test_keyboard_interrupt_in_run_keeps_a_valid_file(tmp_path):
     sim = sphpy.Simulation("shock_tube", n=18000)
+    # Python's own SIGINT handler for the test: where pytest was started with SIGINT ignored
+    # (a background job of a script), interrupt_main would do nothing and the run would go on
+    # towards t = 100
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.5, _thread.interrupt_main)
     timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        sim.run(100.0, dump_interval=50.0, output=tmp_path / "o.tsv")
-    timer.cancel()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            sim.run(100.0, dump_interval=50.0, output=tmp_path / "o.tsv")
+    finally:
+        timer.cancel()
+        signal.signal(signal.SIGINT, previous)
     data = sphpy.read_tsv(tmp_path / "o.tsv")
     assert data.times[-1] == sim.t and 0 < sim.t < 50
     np.testing.assert_array_equal(data.rho[-1], sim.rho)

@@ -36,7 +36,7 @@ __all__ = ["FRONT_TABLE", "ATLAS_TABLE", "front_cells", "atlas_cells", "make_fro
 FRONT_TABLE, FRONT_FIGURE = "front.csv", "front.png"
 ATLAS_TABLE, ATLAS_FIGURE = "atlas.csv", "atlas.png"
 
-#: The kernel study's recommended eta of each kernel (README "Kernels",
+#: The kernel study's recommended eta of each kernel (docs/studies.md, the kernel study;
 #: `recommend_eta`: the lowest Sod L1 at N = 1800 among the etas at
 #: which the kernel neither pairs nor makes a Sod run unstable).
 RECOMMENDED_ETA = {"cubic_spline": 1.0, "quartic": 1.0, "quintic": 1.0, "wendland_c2": 1.0,
